@@ -1,0 +1,60 @@
+cmake_minimum_required(VERSION 3.20)
+project(bedload VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+# Instruction set: "native" for this machine, "portable" for x86-64-v2 (runs anywhere).
+set(BEDLOAD_ARCH "native" CACHE STRING "Instruction set: native or portable")
+set_property(CACHE BEDLOAD_ARCH PROPERTY STRINGS native portable)
+if(BEDLOAD_ARCH STREQUAL "native")
+  set(BEDLOAD_ARCH_FLAGS -march=native)
+else()
+  set(BEDLOAD_ARCH_FLAGS -march=x86-64-v2)
+endif()
+
+add_library(bedload_warnings INTERFACE)
+# GCC 12 + Eigen at -O3 -march=native gives false maybe-uninitialized errors in the AVX-512
+# intrinsics; that single warning is exempt, every other one is an error.
+target_compile_options(bedload_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Werror
+                                                  -Wno-maybe-uninitialized)
+add_library(bedload_flags INTERFACE)
+target_compile_options(bedload_flags INTERFACE ${BEDLOAD_ARCH_FLAGS} -fno-math-errno)
+target_link_libraries(bedload_flags INTERFACE bedload_warnings)
+
+find_package(PkgConfig REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C CXX)
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(OpenMP)
+
+execute_process(COMMAND git describe --always --dirty --tags
+                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE BEDLOAD_GIT_VERSION OUTPUT_STRIP_TRAILING_WHITESPACE
+                ERROR_QUIET)
+if(NOT BEDLOAD_GIT_VERSION)
+  set(BEDLOAD_GIT_VERSION "unknown")
+endif()
+
+add_subdirectory(engine)
+add_subdirectory(app)
+if(EXISTS ${CMAKE_SOURCE_DIR}/render/CMakeLists.txt)
+  add_subdirectory(render)
+endif()
+if(EXISTS ${CMAKE_SOURCE_DIR}/report/CMakeLists.txt)
+  add_subdirectory(report)
+endif()
+
+enable_testing()
+add_subdirectory(tests)
+if(EXISTS ${CMAKE_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,25 @@
+// bedload: simulate, render and report bed-load saltation (spec 4).
+#include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
+#include <exception>
+
+#include "app/commands.hpp"
+
+int main(int argc, char** argv) {
+    CLI::App app{"bedload: bed-load particles as a granular material (Gotoh, Tsujimoto & Nakagawa)"};
+    app.require_subcommand(1);
+    app.set_version_flag("--version", std::string(BEDLOAD_VERSION));
+    bedload::app::register_run(app);
+    bedload::app::register_validate(app);
+    bedload::app::register_inspect(app);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        return app.exit(e);
+    } catch (const std::exception& e) {
+        fmt::print(stderr, "bedload: {}\n", e.what());
+        return 1;
+    }
+    return 0;
+}

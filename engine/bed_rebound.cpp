@@ -1,0 +1,73 @@
+#include "engine/bed_rebound.hpp"
+
+#include <cmath>
+
+namespace bedload {
+
+BedParams::BedParams(const Scene& sc, double stop_speed_) {
+    model = sc.bed.model;
+    d = sc.sediment.diameter;
+    spacing = sc.bed.spacing_d * d;
+    jitter = sc.bed.jitter_d * d;
+    e = sc.bed.e;
+    f = sc.bed.f;
+    alpha_max = sc.bed.alpha_max_deg * 3.14159265358979323846 / 180.0;
+    contact_level = 0.5 * d;
+    stop_speed = stop_speed_;
+    stopping = sc.effects.stopping;
+    seed = sc.run.seed;
+}
+
+double BedPatch::grain_y(const BedParams& p, std::int64_t k) const {
+    const double crest = -0.5 * p.d;
+    if (p.jitter == 0.0) return crest;
+    // Jitter of grain k of this patch, addressed directly so grains can be visited in any order.
+    const std::uint64_t id = (particle << 24) ^ index;
+    return crest - p.jitter * random_at(p.seed, StreamDomain::bed_jitter, id, std::uint64_t(k));
+}
+
+BedContact find_bed_contact(const BedParams& p, const Segment& seg, double r_min,
+                            const BedPatch* patch, Stream& stream) {
+    BedContact hit;
+    if (p.model == BedModel::uniform) {
+        // A flat virtual plane at the contact level, crossed downward.
+        const Vec2 start = seg.position(r_min);
+        const double dy = seg.b.y();
+        if (dy >= 0.0) return hit;
+        double r = r_min;
+        if (start.y() > p.contact_level) {
+            r = r_min + (p.contact_level - start.y()) / dy;
+            if (r > 1.0) return hit;
+        }
+        hit.r = r;
+        hit.position = seg.position(r);
+        hit.virtual_rebound_angle = stream.uniform(-p.alpha_max, p.alpha_max);
+        hit.normal = Vec2(-std::sin(hit.virtual_rebound_angle), std::cos(hit.virtual_rebound_angle));
+        return hit;
+    }
+    if (!patch) return hit;
+    // Grains near the chord: the circles of radius d about their centres.
+    const Vec2 p0 = seg.position(r_min), p1 = seg.position(1.0);
+    if (std::min(p0.y(), p1.y()) > p.contact_level) return hit;
+    const double lo = std::min(p0.x(), p1.x()) - p.d, hi = std::max(p0.x(), p1.x()) + p.d;
+    const auto k_lo = std::int64_t(std::floor((lo - patch->origin) / p.spacing));
+    const auto k_hi = std::int64_t(std::ceil((hi - patch->origin) / p.spacing));
+    Vec2 best_centre = Vec2::Zero();
+    for (std::int64_t k = k_lo; k <= k_hi; ++k) {
+        const Vec2 centre(patch->origin + double(k) * p.spacing, patch->grain_y(p, k));
+        const double r = first_touch(seg.a - centre, seg.b, p.d, r_min);
+        if (r < 0.0 || (hit.r >= 0.0 && r >= hit.r)) continue;
+        // Physically approaching at the contact, not only along the chord.
+        const Vec2 n = (seg.position(r) - centre).normalized();
+        if (seg.velocity(r).dot(n) >= 0.0) continue;
+        hit.r = r;
+        best_centre = centre;
+    }
+    if (hit.r < 0.0) return hit;
+    hit.position = seg.position(hit.r);
+    hit.normal = (hit.position - best_centre).normalized();
+    hit.virtual_rebound_angle = virtual_rebound_angle(hit.normal);
+    return hit;
+}
+
+}  // namespace bedload

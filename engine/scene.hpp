@@ -1,0 +1,183 @@
+// The scene: everything a run needs, read from YAML with strict checking, and
+// written back as the effective scene so that a run file reproduces itself.
+#pragma once
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace bedload {
+
+// A one-line user-facing error (bad input, impossible value, unwritable path).
+struct InputError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+enum class Mode { single, group };
+enum class BedModel { geometric, uniform };
+enum class IntegratorKind { euler, heun, rk4 };
+enum class CollisionTiming { paper, ordered };
+enum class ColorBy { speed, id };
+
+// Each physical effect is one flag; the kernels are specialised on them.
+struct Effects {
+    bool drag = true;
+    bool added_mass = true;
+    bool gravity = true;
+    bool bed_rebound = true;
+    bool stopping = true;
+    bool particle_collisions = false;
+    bool periodic_x = false;
+    bool lift = false;
+    bool turbulence = false;
+
+    std::vector<std::string> names() const;
+    bool operator==(const Effects&) const = default;
+};
+
+struct InitialState {
+    double x, y, u, v;
+    bool operator==(const InitialState&) const = default;
+};
+
+struct Scene {
+    std::string name = "unnamed";
+    Mode mode = Mode::single;
+
+    struct Fluid {
+        double density = 1000.0;   // rho [kg/m^3]
+        double viscosity = 1.0e-6; // nu [m^2/s]
+        bool operator==(const Fluid&) const = default;
+    } fluid;
+
+    struct Sediment {
+        double diameter = 0.004;              // d [m]
+        double specific_gravity = 2.60;       // s = sigma/rho
+        double drag_coefficient_inf = 0.4;    // C_D_inf (eq. 3)
+        double added_mass_coefficient = 0.5;  // C_M (eqs. 1-2)
+        bool operator==(const Sediment&) const = default;
+    } sediment;
+
+    struct Flow {
+        double u_star = 0.116;               // friction velocity [m/s]; drives the flow
+        std::optional<double> tau_star;      // drives the MPM count when given
+        std::optional<double> depth;         // informational [m]
+        std::optional<double> slope;         // informational
+        std::optional<double> mean_velocity; // informational [m/s]
+        double log_origin_d = -0.25;         // y0 / d (assumption, spec 1.1)
+        double roughness_d = 1.0;            // ks / d (assumption, spec 1.1)
+        double kappa = 0.4;                  // von Karman constant
+        bool operator==(const Flow&) const = default;
+    } flow;
+
+    struct Bed {
+        BedModel model = BedModel::geometric;
+        double spacing_d = 1.0;         // grain spacing lambda (in d)
+        double jitter_d = 0.0;          // vertical grain jitter (in d), below the crest
+        double e = 0.75;                // tangential restitution (eq. 4)
+        double f = 0.65;                // normal restitution (eq. 4)
+        double stop_protrusion_d = 0.1; // stop threshold protrusion (in d)
+        double alpha_max_deg = 30.0;    // for model: uniform
+        bool operator==(const Bed&) const = default;
+    } bed;
+
+    struct Particles {
+        std::optional<int> count;        // nullopt = auto (MPM)
+        double e_p = 0.9;                // tangential restitution (eq. 10)
+        double f_p = 0.8;                // normal restitution (eq. 10)
+        double elastic_below = 1.0e-4;   // inelastic-collapse remedy [m/s]
+        double pickup_u_ustar = 0.0;
+        double pickup_v_ustar = 2.0;
+        double pickup_y_d = 0.5;
+        std::vector<InitialState> initial;
+        bool operator==(const Particles&) const = default;
+    } particles;
+
+    struct Domain {
+        std::optional<double> length;  // nullopt = auto
+        double initial_length = 0.2;   // L before the MPM adjustment [m]
+        bool operator==(const Domain&) const = default;
+    } domain;
+
+    Effects effects;
+
+    struct Numerics {
+        IntegratorKind integrator = IntegratorKind::rk4;
+        double dt = 0.002;
+        CollisionTiming collision_timing = CollisionTiming::paper;
+        int max_contacts_per_particle = 64;  // ordered mode: bound of the work per step
+        bool operator==(const Numerics&) const = default;
+    } numerics;
+
+    struct Run {
+        double t_end = 120.0;
+        double spin_up = 10.0;
+        double block = 10.0;
+        double convergence_tol = 0.01;
+        int min_blocks = 3;
+        std::uint64_t seed = 1;
+        int output_stride = 5;
+        double prerun_t_end = 300.0;  // group mode: the single-particle pre-run's limit
+        bool operator==(const Run&) const = default;
+    } run;
+
+    struct Stats {
+        double bin_width_d = 0.25;
+        double max_height_d = 20.0;
+        bool operator==(const Stats&) const = default;
+    } stats;
+
+    struct Output {
+        bool trajectories = true;
+        std::optional<double> t_start, t_stop;  // time window of the trajectories
+        std::vector<int> particles;             // empty = all
+        bool float32 = false;
+        bool events = true;
+        std::optional<double> events_t_start, events_t_stop;
+        std::vector<int> events_particles;      // empty = all
+        bool operator==(const Output&) const = default;
+    } output;
+
+    struct Lift {
+        double coefficient = 0.2;  // C_L of Wiberg & Smith (1985)
+        bool operator==(const Lift&) const = default;
+    } lift;
+
+    struct Render {
+        int frames = 16;
+        double interval = 0.02;
+        std::optional<double> start;  // nullopt = the last frames of the run
+        int width = 1280;
+        std::optional<int> height;    // nullopt = from the layer height
+        ColorBy color_by = ColorBy::speed;
+        bool arrows = false;
+        int trails = 0;  // past positions drawn per particle
+        double fps = 30.0;
+        std::optional<double> movie_start, movie_stop;
+        int movie_width = 1280;
+        int movie_height = 320;
+        bool operator==(const Render&) const = default;
+    } render;
+
+    bool operator==(const Scene&) const = default;
+};
+
+// Loads a scene from a YAML file, with `--set key.path=value` overrides (values parsed as YAML).
+Scene load_scene_file(const std::string& path, const std::vector<std::string>& overrides = {});
+// Loads a scene from YAML text; `origin` names it in error messages.
+Scene load_scene_text(const std::string& text, const std::string& origin,
+                      const std::vector<std::string>& overrides = {});
+// The effective scene as YAML; load_scene_text(emit_scene(s)) == s.
+std::string emit_scene(const Scene& s);
+
+std::string to_string(Mode);
+std::string to_string(BedModel);
+std::string to_string(IntegratorKind);
+std::string to_string(CollisionTiming);
+std::string to_string(ColorBy);
+
+// Levenshtein distance, for "did you mean" suggestions.
+std::size_t edit_distance(const std::string& a, const std::string& b);
+
+}  // namespace bedload

@@ -1,0 +1,101 @@
+// The contact scheduler: after the integrator has moved every particle along its
+// chord, bed contacts (eq. 4) and pair collisions (eq. 10) are processed in the
+// order of their step fraction r_c, as spec 1.4 defines for each timing mode:
+//  - paper:   pairs that overlap at the end of the step (eq. 5), each at most once a step;
+//  - ordered: every contact along the chords, several per particle, with a bounded budget.
+// How particles move between contacts is in segment.hpp, what a contact does in
+// bed_rebound.hpp and collisions.hpp, and who can touch whom in broad_phase.hpp.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "engine/bed_rebound.hpp"
+#include "engine/boundaries.hpp"
+#include "engine/broad_phase.hpp"
+#include "engine/collisions.hpp"
+#include "engine/events.hpp"
+#include "engine/physics.hpp"
+#include "engine/state.hpp"
+
+namespace bedload {
+
+struct ContactCounters {
+    std::uint64_t bed_impacts = 0, particle_collisions = 0, stops = 0, relaunches = 0;
+    std::uint64_t elastic_fallbacks = 0, relaunch_waits = 0, pinned = 0;
+    std::uint64_t energy_gains = 0;     // collisions whose kinetic energy rose beyond rounding
+    double max_overlap = 0.0;           // [m], measured at the start of every step
+    double max_momentum_error = 0.0;    // max |d(p1+p2)| / (|p1| + |p2|)
+    double max_relative_energy_gain = 0.0;
+    std::uint64_t max_events_in_step = 0;
+};
+
+class ContactScheduler {
+public:
+    ContactScheduler(const Scene& scene, const Physics& physics, const Derived& derived,
+                     StreamDomain stream_domain, bool all_pairs_broad_phase = false);
+
+    void set_periodic(const PeriodicX& periodic) { periodic_ = periodic; }
+
+    // Start of a step: relaunches resting particles (spec 1.6 step 5) and measures the
+    // overlap left by the previous step.
+    void begin_step(ParticleArrays& s, double t, std::vector<Event>& events);
+
+    // Resolves the contacts of the step [t, t + dt] and writes the final state into
+    // (x, y, u, v); x is left unwrapped for the boundary stage.
+    void resolve(ParticleArrays& s, double t, double dt, std::vector<Event>& events);
+
+    const ContactCounters& counters() const { return counters_; }
+    // Wall time spent on bed contacts and on pair contacts (broad phase included).
+    double bed_seconds() const { return bed_seconds_; }
+    double pair_seconds() const { return pair_seconds_; }
+    ContactCounters& counters() { return counters_; }
+
+private:
+    struct Candidate {
+        double r;
+        std::uint8_t kind;  // 0 bed, 1 pair
+        std::uint32_t i, j;
+        std::uint32_t version_i, version_j;
+        BedContact bed;
+        bool operator>(const Candidate& o) const {
+            if (r != o.r) return r > o.r;
+            if (kind != o.kind) return kind > o.kind;
+            if (i != o.i) return i > o.i;
+            return j > o.j;
+        }
+    };
+
+    void schedule_particle(ParticleArrays& s, std::uint32_t i);
+    void schedule_bed(ParticleArrays& s, std::uint32_t i);
+    void schedule_pair(std::uint32_t i, std::uint32_t j);
+    void apply_bed(ParticleArrays& s, const Candidate& c, std::vector<Event>& events);
+    void apply_pair(ParticleArrays& s, const Candidate& c, std::vector<Event>& events);
+    void grow_hull(std::uint32_t i);
+    Stream stream(ParticleArrays& s, std::uint32_t i) {
+        return Stream{seed_, domain_, i, &s.draws[i]};
+    }
+
+    const Scene& scene_;
+    Physics physics_;
+    BedParams bed_;
+    CollisionParams pair_;
+    StreamDomain domain_;
+    std::uint64_t seed_;
+    PeriodicX periodic_;
+    BroadPhase broad_;
+    bool bed_on_, pairs_on_, paper_mode_;
+    double t0_ = 0, dt_ = 0;
+
+    // Per-step working arrays, sized once.
+    std::vector<Segment> seg_;
+    std::vector<std::uint32_t> version_;
+    std::vector<std::uint32_t> bed_contacts_;
+    std::vector<double> hull_lo_, hull_hi_;
+    double max_excursion_ = 0.0;
+    std::vector<Candidate> heap_;             // min-heap on (r, kind, i, j)
+    std::vector<std::uint64_t> paper_done_;  // sorted pair keys collided this step (paper mode)
+    ContactCounters counters_;
+    double bed_seconds_ = 0, pair_seconds_ = 0;
+};
+
+}  // namespace bedload

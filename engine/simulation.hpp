@@ -1,0 +1,101 @@
+// The run, following the paper's flow chart (fig. 5):
+//   1. single-particle pre-run -> 2. particle count from MPM -> 3. initial states
+//   4. advance with contacts   -> 5. relaunch stopped particles -> 6. block statistics
+// Each step: flow + forces + integrator, then bed rebound and collisions (the
+// contact scheduler), then boundaries, then statistics.
+#pragma once
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "engine/integrator.hpp"
+#include "engine/physics.hpp"
+#include "engine/scheduler.hpp"
+#include "engine/statistics.hpp"
+
+namespace bedload {
+
+struct StageTimes {
+    double prerun = 0, forces_integration = 0, bed_contacts = 0, pair_contacts = 0;
+    double statistics = 0, output = 0, wall = 0;
+};
+
+// The pre-run's distilled result (spec 1.6 steps 1-3).
+struct Prerun {
+    double mean_u = 0;  // [m/s]
+    Summary summary;
+    std::vector<double> pdf_stderr, u_over_ustar_stderr;
+    std::vector<InitialState> samples;  // states (y, u, v) drawn along the pre-run
+    double simulated = 0;
+    bool converged = false;
+};
+
+// One particle system advancing in time: the inner loop shared by the pre-run and the run.
+class Engine {
+public:
+    Engine(const Scene& scene, StreamDomain domain, std::size_t n, double length,
+           bool all_pairs_broad_phase = false);
+
+    ParticleArrays& state() { return state_; }
+    const ParticleArrays& state() const { return state_; }
+    Statistics& statistics() { return stats_; }
+    const ContactScheduler& contacts() const { return scheduler_; }
+    const PeriodicX& periodic() const { return periodic_; }
+    const Physics& physics() const { return physics_; }
+    const Derived& derived() const { return derived_; }
+    const std::vector<Event>& step_events() const { return events_; }
+    StageTimes& times() { return times_; }
+    std::uint64_t nan_count() const { return nan_count_; }
+
+    // Advances one step from t = step * dt; statistics count when `counting`.
+    void step(std::uint64_t step_index, bool counting);
+    double dt() const { return dt_; }
+
+private:
+    const Scene& scene_;
+    Physics physics_;
+    Derived derived_;
+    PeriodicX periodic_;
+    AdvanceFn advance_;
+    ContactScheduler scheduler_;
+    Statistics stats_;
+    ParticleArrays state_;
+    std::vector<Event> events_;
+    StageTimes times_;
+    double dt_;
+    std::uint64_t nan_count_ = 0;
+};
+
+class RunFileWriter;
+
+struct RunOutcome {
+    Scene effective;
+    bool converged = false;
+    bool complete = false;
+    std::uint64_t steps = 0;
+    double simulated = 0;
+    std::size_t n = 1;
+    std::optional<double> length;
+    ContactCounters counters;
+    std::uint64_t nan_count = 0;
+    StageTimes times;
+    std::optional<Prerun> prerun;
+};
+
+struct RunControl {
+    const std::atomic<bool>* interrupt = nullptr;      // set by a signal handler
+    std::function<void(double fraction)> progress;     // for the progress bar
+    bool all_pairs_broad_phase = false;                // the test oracle
+};
+
+// Spec 1.6 steps 1-2: the pre-run and the particle count. Fills in N and L.
+Prerun run_prerun(const Scene& scene, const RunControl& control = {});
+// Resolves `auto` values (N, L) into an effective scene; runs the pre-run when needed.
+Scene resolve_scene(const Scene& scene, std::optional<Prerun>& prerun, const RunControl& control = {});
+
+// The whole run; writes to `writer` when given. Throws on failure.
+RunOutcome simulate(const Scene& scene, RunFileWriter* writer, const RunControl& control = {});
+
+}  // namespace bedload

@@ -1,0 +1,34 @@
+// Per-particle state as a structure of arrays: one contiguous array per quantity.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+namespace bedload {
+
+struct ParticleArrays {
+    // Kinematic state at the start of the step (x is wrapped to [0, L) in periodic runs).
+    std::vector<double> x, y, u, v;
+    // The integrated state at the end of the step, before contacts.
+    std::vector<double> x_end, y_end, u_end, v_end;
+    std::vector<std::uint64_t> draws;    // position in the particle's random stream
+    std::vector<std::uint8_t> resting;   // stopped on the bed, waiting for a relaunch
+    std::vector<std::int64_t> wraps;     // periodic crossings, for unwrapped hop lengths
+    // The bed patch under the particle (spec 1.3): grain centres at origin + k * spacing.
+    std::vector<std::uint8_t> patch_active;
+    std::vector<double> patch_origin;
+    std::vector<std::uint64_t> patch_count;
+
+    std::size_t size() const { return x.size(); }
+
+    void resize(std::size_t n) {
+        for (auto* a : {&x, &y, &u, &v, &x_end, &y_end, &u_end, &v_end, &patch_origin})
+            a->assign(n, 0.0);
+        draws.assign(n, 0);
+        resting.assign(n, 0);
+        wraps.assign(n, 0);
+        patch_active.assign(n, 0);
+        patch_count.assign(n, 0);
+    }
+};
+
+}  // namespace bedload

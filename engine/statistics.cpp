@@ -1,0 +1,251 @@
+#include "engine/statistics.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/physics.hpp"
+
+namespace bedload {
+
+namespace {
+constexpr std::size_t kMaxStoredHops = 1'000'000;
+}
+
+void BlockSums::reset(std::size_t bins) {
+    *this = BlockSums{};
+    occupancy.assign(bins, 0.0);
+    sum_u.assign(bins, 0.0);
+    collisions.assign(bins, 0.0);
+    momentum_up.assign(bins, 0.0);
+}
+
+void BlockSums::add(const BlockSums& o) {
+    duration += o.duration;
+    for (std::size_t k = 0; k < occupancy.size(); ++k) {
+        occupancy[k] += o.occupancy[k];
+        sum_u[k] += o.sum_u[k];
+        collisions[k] += o.collisions[k];
+        momentum_up[k] += o.momentum_up[k];
+    }
+    samples += o.samples;
+    sum_u_all += o.sum_u_all;
+    overflow += o.overflow;
+    transport += o.transport;
+    hops += o.hops;
+    sequences += o.sequences;
+    sequence_hops += o.sequence_hops;
+    hop_height += o.hop_height;
+    hop_length += o.hop_length;
+    hop_duration += o.hop_duration;
+    bed_impacts += o.bed_impacts;
+    collisions_total += o.collisions_total;
+    stops += o.stops;
+}
+
+Statistics::Statistics(const Scene& scene, double mass, std::size_t n, double domain_length)
+    : scene_(scene),
+      d_(scene.sediment.diameter),
+      bin_width_(scene.stats.bin_width_d * scene.sediment.diameter),
+      mass_(mass),
+      length_(domain_length),
+      u_star_(scene.flow.u_star),
+      bins_(std::size_t(std::ceil(scene.stats.max_height_d / scene.stats.bin_width_d - 1e-9))) {
+    block_.reset(bins_);
+    total_.reset(bins_);
+    hop_t0_.assign(n, 0.0);
+    hop_x0_.assign(n, 0.0);
+    hop_peak_.assign(n, 0.0);
+    hop_open_.assign(n, 0);
+    sequence_open_.assign(n, 0);
+    sequence_hops_.assign(n, 0);
+}
+
+std::vector<double> Statistics::bin_centres_d() const {
+    std::vector<double> c(bins_);
+    for (std::size_t k = 0; k < bins_; ++k) c[k] = (double(k) + 0.5) * scene_.stats.bin_width_d;
+    return c;
+}
+
+int Statistics::bin_of(double y) const {
+    if (y < 0.0) return 0;
+    const auto k = std::size_t(y / bin_width_);
+    return k < bins_ ? int(k) : -1;
+}
+
+void Statistics::on_events(const std::vector<Event>& events, const ParticleArrays& s,
+                           bool counting) {
+    counting_ = counting;
+    for (const Event& ev : events) {
+        const auto i = std::size_t(ev.i);
+        const double x_unwrapped = ev.x + length_ * double(s.wraps[i]);
+        switch (ev.kind) {
+            case EventKind::relaunch:
+                sequence_open_[i] = 1;
+                sequence_hops_[i] = 0;
+                hop_open_[i] = 1;
+                hop_t0_[i] = ev.t;
+                hop_x0_[i] = x_unwrapped;
+                hop_peak_[i] = ev.y;
+                break;
+            case EventKind::bed_impact:
+                if (hop_open_[i]) {
+                    const Hop hop{(std::max(hop_peak_[i], ev.y) - 0.5 * d_) / d_,
+                                  (x_unwrapped - hop_x0_[i]) / d_, ev.t - hop_t0_[i]};
+                    if (counting_) {
+                        ++block_.hops;
+                        block_.hop_height += hop.height_d;
+                        block_.hop_length += hop.length_d;
+                        block_.hop_duration += hop.duration_s;
+                        if (hops_.size() < kMaxStoredHops) hops_.push_back(hop);
+                    }
+                    ++sequence_hops_[i];
+                }
+                if (counting_) ++block_.bed_impacts;
+                hop_open_[i] = 1;
+                hop_t0_[i] = ev.t;
+                hop_x0_[i] = x_unwrapped;
+                hop_peak_[i] = ev.y;
+                break;
+            case EventKind::stop:
+                if (sequence_open_[i] && counting_) {
+                    ++block_.sequences;
+                    block_.sequence_hops += sequence_hops_[i];
+                    if (sequence_lengths_.size() < kMaxStoredHops)
+                        sequence_lengths_.push_back(double(sequence_hops_[i]));
+                }
+                if (counting_) ++block_.stops;
+                sequence_open_[i] = 0;
+                hop_open_[i] = 0;
+                break;
+            case EventKind::particle_collision: {
+                if (!counting_) break;
+                ++block_.collisions_total;
+                const int k = bin_of(ev.y);
+                if (k >= 0) {
+                    block_.collisions[std::size_t(k)] += 1.0;
+                    block_.momentum_up[std::size_t(k)] += ev.momentum_up;
+                }
+                for (auto p : {ev.i, ev.j})
+                    hop_peak_[std::size_t(p)] = std::max(hop_peak_[std::size_t(p)], ev.y);
+                break;
+            }
+        }
+    }
+}
+
+void Statistics::sample(const ParticleArrays& s, double dt, bool counting) {
+    counting_ = counting;
+    const std::size_t n = s.size();
+    for (std::size_t i = 0; i < n; ++i) hop_peak_[i] = std::max(hop_peak_[i], s.y[i]);
+    if (!counting) return;
+    block_.duration += dt;
+    double sum_u = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        if (s.resting[i]) continue;
+        sum_u += s.u[i];
+        const int k = bin_of(s.y[i]);
+        block_.samples += 1.0;
+        block_.sum_u_all += s.u[i];
+        if (k < 0) {
+            block_.overflow += 1.0;
+            continue;
+        }
+        block_.occupancy[std::size_t(k)] += 1.0;
+        block_.sum_u[std::size_t(k)] += s.u[i];
+    }
+    block_.transport += sum_u * dt;
+}
+
+Summary Statistics::summarize(const BlockSums& b) const {
+    Summary out;
+    out.duration = b.duration;
+    out.existence_pdf.assign(bins_, 0.0);
+    out.u_over_ustar.assign(bins_, std::nullopt);
+    out.u_mean.assign(bins_, std::nan(""));
+    out.collision_rate.assign(bins_, 0.0);
+    out.momentum_flux.assign(bins_, 0.0);
+    const double in_range = b.samples - b.overflow;
+    const double per_length = length_ > 0 ? length_ : 1.0;
+    for (std::size_t k = 0; k < bins_; ++k) {
+        if (in_range > 0) out.existence_pdf[k] = b.occupancy[k] / (in_range * scene_.stats.bin_width_d);
+        if (b.occupancy[k] > 0) {
+            out.u_mean[k] = b.sum_u[k] / b.occupancy[k];
+            if (u_star_ > 0) out.u_over_ustar[k] = out.u_mean[k] / u_star_;
+        }
+        if (b.duration > 0) {
+            out.collision_rate[k] = b.collisions[k] / (b.duration * per_length);
+            out.momentum_flux[k] = b.momentum_up[k] / (b.duration * per_length);
+        }
+    }
+    out.mean_u = b.samples > 0 ? b.sum_u_all / b.samples : 0.0;
+    out.hops = b.hops;
+    if (b.hops > 0) {
+        out.mean_hop_height_d = b.hop_height / double(b.hops);
+        out.mean_hop_length_d = b.hop_length / double(b.hops);
+        out.mean_hop_duration_s = b.hop_duration / double(b.hops);
+    }
+    if (b.sequences > 0) out.hops_per_sequence = double(b.sequence_hops) / double(b.sequences);
+    if (b.duration > 0 && length_ > 0)
+        out.transport_rate = kShape3 * d_ * d_ * b.transport / (b.duration * length_);
+    if (b.duration > 0) out.collisions_per_second = double(b.collisions_total) / b.duration;
+    out.overflow_fraction = b.samples > 0 ? b.overflow / b.samples : 0.0;
+    return out;
+}
+
+bool Statistics::end_block() {
+    block_summaries_.push_back(summarize(block_));
+    total_.add(block_);
+    block_.reset(bins_);
+    const Summary now = cumulative();
+    bool converged = false;
+    if (have_previous_) {
+        double l1 = 0;
+        for (std::size_t k = 0; k < bins_; ++k)
+            l1 += std::abs(now.existence_pdf[k] - previous_.existence_pdf[k]) * scene_.stats.bin_width_d;
+        const double du = std::abs(now.mean_u - previous_.mean_u) / std::max(std::abs(now.mean_u), 1e-12);
+        last_change_ = std::max(l1, now.mean_u != 0.0 ? du : 0.0);
+        converged = int(block_summaries_.size()) >= scene_.run.min_blocks &&
+                    last_change_ < scene_.run.convergence_tol;
+    }
+    previous_ = now;
+    have_previous_ = true;
+    return converged;
+}
+
+namespace {
+template <class Get>
+std::vector<double> spread(const std::vector<Summary>& blocks, std::size_t bins, Get get) {
+    std::vector<double> out(bins, std::nan(""));
+    for (std::size_t k = 0; k < bins; ++k) {
+        double sum = 0, sum2 = 0;
+        int n = 0;
+        for (const auto& b : blocks) {
+            const double x = get(b, k);
+            if (std::isnan(x)) continue;
+            sum += x;
+            sum2 += x * x;
+            ++n;
+        }
+        if (n >= 2) {
+            const double mean = sum / n;
+            const double var = std::max(0.0, (sum2 - n * mean * mean) / (n - 1));
+            out[k] = std::sqrt(var / n);
+        }
+    }
+    return out;
+}
+}  // namespace
+
+std::vector<double> Statistics::pdf_stderr() const {
+    return spread(block_summaries_, bins_, [](const Summary& b, std::size_t k) { return b.existence_pdf[k]; });
+}
+std::vector<double> Statistics::u_over_ustar_stderr() const {
+    return spread(block_summaries_, bins_, [](const Summary& b, std::size_t k) {
+        return b.u_over_ustar[k] ? *b.u_over_ustar[k] : std::nan("");
+    });
+}
+double Statistics::mean_u_stderr() const {
+    return spread(block_summaries_, 1, [](const Summary& b, std::size_t) { return b.mean_u; })[0];
+}
+
+}  // namespace bedload

@@ -1,0 +1,98 @@
+// Statistics (spec 1.6), accumulated while running in blocks of simulated time,
+// with the block-to-block spread for uncertainty bands and a convergence test.
+#pragma once
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "engine/events.hpp"
+#include "engine/scene.hpp"
+#include "engine/state.hpp"
+
+namespace bedload {
+
+struct Hop {
+    double height_d, length_d, duration_s;
+};
+
+// Sums over one block of simulated time.
+struct BlockSums {
+    double duration = 0;                  // simulated seconds
+    std::vector<double> occupancy;        // particle-steps per height bin
+    std::vector<double> sum_u;            // sum of u per bin
+    double samples = 0, sum_u_all = 0, overflow = 0;
+    double transport = 0;                 // sum over steps of sum_i u_i dt
+    std::vector<double> collisions;       // per bin of contact height
+    std::vector<double> momentum_up;      // vertical momentum passed upward, per bin
+    std::uint64_t hops = 0, sequences = 0, sequence_hops = 0;
+    double hop_height = 0, hop_length = 0, hop_duration = 0;  // sums
+    std::uint64_t bed_impacts = 0, collisions_total = 0, stops = 0;
+
+    void reset(std::size_t bins);
+    void add(const BlockSums& o);
+};
+
+// What one block (or the cumulative run) says.
+struct Summary {
+    std::vector<double> existence_pdf;               // integrates to 1 over y/d
+    std::vector<std::optional<double>> u_over_ustar; // null where a bin is empty
+    std::vector<double> u_mean;                      // [m/s], NaN where empty
+    std::vector<double> collision_rate;              // [1/(s m)] per bin, per metre of bed
+    std::vector<double> momentum_flux;               // [N/m] per bin
+    double mean_u = 0;                               // [m/s]
+    double mean_hop_height_d = 0, mean_hop_length_d = 0, mean_hop_duration_s = 0;
+    double hops_per_sequence = 0;
+    double transport_rate = 0;                       // [m^2/s], group mode
+    double collisions_per_second = 0;
+    double overflow_fraction = 0;
+    double duration = 0;
+    std::uint64_t hops = 0;
+};
+
+class Statistics {
+public:
+    Statistics(const Scene& scene, double mass, std::size_t n_particles, double domain_length);
+
+    std::size_t bins() const { return bins_; }
+    std::vector<double> bin_centres_d() const;
+
+    // Hop bookkeeping and collision bins, from this step's events (before x is wrapped).
+    void on_events(const std::vector<Event>& events, const ParticleArrays& s, bool counting);
+    // Samples the state at the end of a step.
+    void sample(const ParticleArrays& s, double dt, bool counting);
+    // Closes the block; returns whether the run has converged.
+    bool end_block();
+
+    Summary summarize(const BlockSums& b) const;
+    Summary cumulative() const { return summarize(total_); }
+    const std::vector<Summary>& blocks() const { return block_summaries_; }
+    // Block-to-block standard error of the cumulative pdf and u/u* per bin.
+    std::vector<double> pdf_stderr() const;
+    std::vector<double> u_over_ustar_stderr() const;
+    double mean_u_stderr() const;
+    const std::vector<Hop>& hops() const { return hops_; }
+    std::vector<double> hops_per_sequence() const { return sequence_lengths_; }
+    double last_change() const { return last_change_; }
+
+private:
+    int bin_of(double y) const;
+
+    const Scene& scene_;
+    double d_, bin_width_, mass_, length_, u_star_;
+    std::size_t bins_;
+    bool counting_ = false;
+    BlockSums block_, total_;
+    std::vector<Summary> block_summaries_;
+    Summary previous_;
+    bool have_previous_ = false;
+    double last_change_ = 0;
+
+    // Per-particle hop tracking.
+    std::vector<double> hop_t0_, hop_x0_, hop_peak_;
+    std::vector<std::uint8_t> hop_open_, sequence_open_;
+    std::vector<std::uint32_t> sequence_hops_;
+    std::vector<Hop> hops_;                 // kept up to a cap, for histograms
+    std::vector<double> sequence_lengths_;  // kept up to a cap
+};
+
+}  // namespace bedload
