@@ -13,6 +13,9 @@ int main(int argc, char** argv) {
     bedload::app::register_run(app);
     bedload::app::register_validate(app);
     bedload::app::register_inspect(app);
+#ifdef BEDLOAD_HAS_report
+    bedload::app::register_report(app);
+#endif
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

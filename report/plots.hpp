@@ -1,0 +1,31 @@
+// The report's figures, built from the runs (each returns the data and the gnuplot body).
+#pragma once
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "report/analysis.hpp"
+#include "report/figures.hpp"
+#include "report/inputs.hpp"
+#include "report/run_data.hpp"
+
+namespace bedload::report {
+
+// Runs that are not usable are passed as nullptr and left out of every figure.
+Figure plot_existence(const RunData* single, const RunData* group);
+Figure plot_velocity(const RunData* single, const RunData* group, const InflectionFit* fit);
+Figure plot_mechanism(const RunData& group);
+Figure plot_hops(const RunData* single, const RunData* group);
+Figure plot_comparisons(const RunData* single, const RunData* group);
+Figure plot_convergence(const RunData* single, const RunData* group);
+// One panel per swept key: `pdf` true for the existence pdf, false for u/u*.
+Figure plot_sensitivity(const Sweep& sweep, const RunData* baseline, bool pdf);
+Figure plot_pareto(const Study& study);
+Figure plot_cost_vs_n(const Bench& bench);
+
+// Log-law fluid velocity U/u* at height y/d for a scene (spec 1.1).
+double log_law_over_ustar(const Scene& s, double y_over_d);
+// A gnuplot (enhanced text) label for a swept key.
+std::string sweep_symbol(const std::string& key);
+
+}  // namespace bedload::report
