@@ -279,9 +279,9 @@ std::vector<Finding> evaluate_findings(const FindingInputs& in) {
         "With collisions the velocity profile has an inflection near y/d ≈ 5 (fig. 8).",
         fmt::format("Hinge fit u/u* = a + b y/d + c max(0, y/d − y_b) over the well-sampled bins "
                     "above y/d = 1.5, y_b chosen by least squares in [3, 7]; reproduced when "
-                    "y_b ∈ [{:g}, {:g}], |c| > {:g} σ for the group, and the single run's c at "
-                    "the same y_b is within {:g} σ of zero.",
-                    kBreakLow, kBreakHigh, kSigmas, kSigmas));
+                    "y_b ∈ [{:g}, {:g}], |c| > {:g} σ and |c| ≥ {:g} |b| for the group, and the "
+                    "single run's c at the same y_b is within {:g} σ of zero.",
+                    kBreakLow, kBreakHigh, kSigmas, kMinSlopeChange, kSigmas));
 
     const std::string missing = !in.group ? in.group_problem : !in.single ? in.single_problem : "";
     if (!in.group || !in.single || !same_bins(*in.single, *in.group)) {
@@ -417,12 +417,15 @@ std::vector<Finding> evaluate_findings(const FindingInputs& in) {
             f6.diff = fg.change.value;
             f6.diff_se = fg.change.se;
             const bool near5 = fg.break_y >= kBreakLow && fg.break_y <= kBreakHigh;
-            const bool group_sig = fg.change.significant(kSigmas);
+            const double rel =
+                std::fabs(fg.b) > 0 ? std::fabs(fg.change.value) / std::fabs(fg.b) : kNaN;
+            const bool group_sig = fg.change.significant(kSigmas) && rel >= kMinSlopeChange;
             const bool single_flat = !std::isfinite(es.value) || !es.significant(kSigmas);
             std::string nums = fmt::format(
-                "group: slope change c = {} per d at y_b = {:.2f} ({:.2f} σ); "
-                "single: {}.",
-                est_text(fg.change), fg.break_y, fg.change.value / fg.change.se, f6.single_text);
+                "group: slope change c = {} per d at y_b = {:.2f} ({:.2f} σ, {:.0f} % of the slope "
+                "below); single: {}.",
+                est_text(fg.change), fg.break_y, fg.change.value / fg.change.se, 100.0 * rel,
+                f6.single_text);
             if (near5 && group_sig && single_flat) {
                 f6.verdict = Verdict::reproduced;
                 f6.reason = nums;

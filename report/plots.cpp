@@ -90,6 +90,25 @@ std::vector<std::string> sources_of(std::initializer_list<const RunData*> runs) 
     return out;
 }
 
+// An empty frame saying why: gnuplot refuses a plot whose points are all undefined.
+std::string empty_panel(const std::string& why) {
+    return fmt::format(
+        "unset logscale\nset label 99 \"{}\" at graph 0.5, graph 0.5 center textcolor rgb "
+        "\"#888888\"\nplot [0:1] [0:1] -1 notitle\nunset label 99\n",
+        why);
+}
+
+// "plot a, b, ...", or an empty frame when there is nothing to draw.
+std::string plot_command(const std::vector<std::string>& plots, const std::string& separator) {
+    if (plots.empty()) return empty_panel("no data");
+    std::string b = "plot ";
+    for (std::size_t i = 0; i < plots.size(); ++i) {
+        if (i) b += separator;
+        b += plots[i];
+    }
+    return b + "\n";
+}
+
 std::string layer_marks(double ymax) {
     std::string s;
     for (double y : {kNearBedTop, kMiddleTop})
@@ -102,6 +121,15 @@ std::string layer_marks(double ymax) {
 }
 
 }  // namespace
+
+double nice_step(double max, int ticks) {
+    if (!(max > 0)) return 1.0;
+    const double raw = max / ticks;
+    const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+    for (double m : {1.0, 2.0, 2.5, 5.0, 10.0})
+        if (m * mag >= raw) return m * mag;
+    return 10.0 * mag;
+}
 
 double log_law_over_ustar(const Scene& s, double y_over_d) {
     const double arg = 30.0 * (y_over_d - s.flow.log_origin_d) / s.flow.roughness_d;
@@ -156,10 +184,7 @@ Figure plot_existence(const RunData* single, const RunData* group) {
     if (pg)
         plots.push_back(fmt::format("DATA index {} using 4:1 with linespoints lt 2 title \"{}\"",
                                     main, kGroupTitle));
-    if (plots.empty()) plots.push_back("NaN notitle");
-    b += "plot ";
-    for (std::size_t i = 0; i < plots.size(); ++i) b += (i ? ", \\\n     " : "") + plots[i];
-    b += "\n";
+    b += plot_command(plots, ", \\\n     ");
     f.body = b;
     return f;
 }
@@ -243,10 +268,7 @@ Figure plot_velocity(const RunData* single, const RunData* group, const Inflecti
         plots.push_back(fmt::format(
             "DATA index {} using 1:2 with lines lt 7 lw 1.1 dt (6,3) title \"group, hinge fit\"",
             fit_block));
-    if (plots.empty()) plots.push_back("NaN notitle");
-    b += "plot ";
-    for (std::size_t i = 0; i < plots.size(); ++i) b += (i ? ", \\\n     " : "") + plots[i];
-    b += "\n";
+    b += plot_command(plots, ", \\\n     ");
     f.body = b;
     return f;
 }
@@ -259,17 +281,29 @@ Figure plot_mechanism(const RunData& group) {
     f.height = 400;
     f.sources = sources_of({&group});
     const double ymax = profile_top(&group, nullptr);
+    double cmax = 0, mmax = 0;
+    for (double c : group.collision_rate)
+        if (std::isfinite(c)) cmax = std::max(cmax, c);
+    for (double m : group.momentum_flux)
+        if (std::isfinite(m)) mmax = std::max(mmax, m);
+    // The flux in mN/m or uN/m, whichever gives numbers above 1.
+    const bool micro = mmax * 1e3 < 1.0;
+    const double scale = micro ? 1e6 : 1e3;
+    const char* unit = micro ? "µN m^{-1}" : "mN m^{-1}";
     DataFile df;
     df.comment(f.title);
     df.comment(
         "collision_rate: collisions per second per metre of bed, by contact height [1/(s m)]");
     df.comment(
-        "momentum_flux_up: vertical momentum passed upward by collisions [mN/m] (file: N/m)");
-    const int main = df.block("columns: y/d, collision_rate [1/(s m)], momentum_flux_up [mN/m]");
+        fmt::format("momentum_flux_up: vertical momentum passed upward by collisions [{}] "
+                    "(the run file has N/m)",
+                    micro ? "uN/m" : "mN/m"));
+    const int main = df.block(fmt::format(
+        "columns: y/d, collision_rate [1/(s m)], momentum_flux_up [{}]", micro ? "uN/m" : "mN/m"));
     for (std::size_t i = 0; i < group.stats.bins(); ++i) {
         if (group.stats.y[i] > ymax) break;
         const double c = i < group.collision_rate.size() ? group.collision_rate[i] : kNaN;
-        const double m = i < group.momentum_flux.size() ? group.momentum_flux[i] * 1e3 : kNaN;
+        const double m = i < group.momentum_flux.size() ? group.momentum_flux[i] * scale : kNaN;
         df.row({group.stats.y[i], c, m});
     }
     f.data = df.text();
@@ -277,10 +311,12 @@ Figure plot_mechanism(const RunData& group) {
     b += "set multiplot layout 1,2 margins 0.1,0.97,0.15,0.9 spacing 0.09,0\n";
     b += fmt::format("set ylabel \"{}\"\nset yrange [0:{}]\nunset key\n", kY, ymax);
     b += "set xlabel \"collision frequency  [s^{-1} m^{-1}]\"\nset xrange [0:*]\n";
+    if (cmax > 0) b += fmt::format("set xtics {:g}\n", nice_step(cmax));
     b += "set title \"(a) collisions, by contact height\" font \",10\"\n";
     b += fmt::format("plot DATA index {} using 2:1 with linespoints lt 2 notitle\n", main);
     b += "set ylabel \"\"\nset format y \"\"\n";
-    b += "set xlabel \"upward momentum flux  [mN m^{-1}]\"\n";
+    b += fmt::format("set xlabel \"upward momentum flux  [{}]\"\n", unit);
+    if (mmax > 0) b += fmt::format("set xtics {:g}\n", nice_step(mmax * scale));
     b += "set title \"(b) vertical momentum passed upward\" font \",10\"\n";
     b += fmt::format("plot DATA index {} using 3:1 with linespoints lt 3 notitle\n", main);
     b += "unset multiplot\n";
@@ -336,10 +372,7 @@ Figure plot_hops(const RunData* single, const RunData* group) {
         if (group)
             plots.push_back(fmt::format("DATA index {} using 1:3 with histeps lt 2 title \"{}\"",
                                         idx, kGroupTitle));
-        if (plots.empty()) plots.push_back("NaN notitle");
-        b += "plot ";
-        for (std::size_t i = 0; i < plots.size(); ++i) b += (i ? ", " : "") + plots[i];
-        b += "\n";
+        b += plot_command(plots, ", ");
         first = false;
     }
     b += "unset multiplot\n";
@@ -442,7 +475,8 @@ Figure plot_convergence(const RunData* single, const RunData* group) {
     if (!group || group->block_mean_u.empty()) df.row({kNaN, kNaN, kNaN});
     f.data = df.text();
     std::string b = "set multiplot layout 1,2 margins 0.1,0.97,0.17,0.9 spacing 0.1,0\n";
-    b += "set xlabel \"statistics block\"\nset key bottom right\n";
+    b += "set xlabel \"statistics block\"\nset key top right font \",9\"\nset offsets 0, 0, graph "
+         "0.25, graph 0.05\n";
     b += "set title \"(a) mean particle velocity per block\" font \",10\"\n";
     b += "set ylabel \"{/:Italic u}/{/:Italic u}_*\"\n";
     std::vector<std::string> plots;
@@ -452,14 +486,11 @@ Figure plot_convergence(const RunData* single, const RunData* group) {
     if (group)
         plots.push_back(fmt::format("DATA index {} using 1:2 with linespoints lt 2 title \"{}\"",
                                     bg, kGroupTitle));
-    if (plots.empty()) plots.push_back("NaN notitle");
-    b += "plot ";
-    for (std::size_t i = 0; i < plots.size(); ++i) b += (i ? ", " : "") + plots[i];
-    b += "\n";
+    b += plot_command(plots, ", ");
     b += "set title \"(b) transport rate per block (group)\" font \",10\"\n";
     b += "set ylabel \"{/:Italic q}/{/:Italic q}_B\"\nunset key\n";
     b += group ? fmt::format("plot DATA index {} using 1:3 with linespoints lt 2 notitle\n", bg)
-               : "plot NaN notitle\n";
+               : empty_panel("no group run");
     b += "unset multiplot\n";
     f.body = b;
     return f;
@@ -547,10 +578,7 @@ Figure plot_sensitivity(const Sweep& sweep, const RunData* baseline, bool pdf) {
                             lt == 7 ? 1 : lt, sym, e->value));
             ++lt;
         }
-        if (plots.empty()) plots.push_back("NaN notitle");
-        b += "plot ";
-        for (std::size_t i = 0; i < plots.size(); ++i) b += (i ? ", \\\n     " : "") + plots[i];
-        b += "\n";
+        b += plot_command(plots, ", \\\n     ");
     }
     b += "unset multiplot\n";
     f.body = b;
@@ -644,10 +672,8 @@ Figure plot_pareto(const Study& study) {
         std::string label = metric;
         for (std::size_t p = 0; (p = label.find('_', p)) != std::string::npos; p += 2)
             label.replace(p, 1, "\\_");
-        b += fmt::format("set ylabel \"{}\"\n", label);
-        b += "plot ";
-        for (std::size_t i = 0; i < plots.size(); ++i) b += (i ? ", \\\n     " : "") + plots[i];
-        b += "\n";
+        b += fmt::format("set logscale xy\nset ylabel \"{}\"\n", label);
+        b += plot_command(plots, ", \\\n     ");
         if (m == 0) b += "unset key\n";
     }
     if (panels > 1) b += "unset multiplot\n";
@@ -685,16 +711,13 @@ Figure plot_cost_vs_n(const Bench& bench) {
     if (plots.empty()) {
         df.block("no benchmark carries a particle count");
         df.row({kNaN, kNaN});
-        plots.push_back("NaN notitle");
     }
     f.data = df.text();
     std::string b = "set logscale xy\nset format x \"10^{%L}\"\n";
     b += "set xlabel \"particles  {/:Italic N}\"\nset ylabel \"wall time per particle-step  "
          "[ns]\"\n";
     b += "set key outside right top font \",8\"\n";
-    b += "plot ";
-    for (std::size_t i = 0; i < plots.size(); ++i) b += (i ? ", \\\n     " : "") + plots[i];
-    b += "\n";
+    b += plot_command(plots, ", \\\n     ");
     f.body = b;
     return f;
 }

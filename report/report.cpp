@@ -202,12 +202,12 @@ std::vector<EffectCost> effect_costs(const Bench& b) {
 std::string media_html(const std::optional<Media>& media, Page& page, std::string& strip_ref) {
     std::string out;
     if (!media) return out;
-    const std::string cap =
+    const std::string cap = fmt::format(
         "The snapshot strip (cf. the paper's fig. 6): consecutive frames of the converged group, "
         "particles numbered, collisions marked where they happen. The bed is drawn schematically: "
-        "the "
-        "model's bed is statistical (each landing meets a fresh patch of grains, spec 1.3). "
-        "Rendered by <code>bedload render</code> from the group run file.";
+        "the model's bed is statistical (each landing meets a fresh patch of grains, spec 1.3). "
+        "Rendered by <code>bedload render</code>; files from <code>{}</code>.",
+        esc(media->dir.string()));
     strip_ref = page.figure("fig-strip",
                             "<img class=\"strip\" src=\"media/strip.png\" alt=\"snapshot strip\">",
                             cap, "media");
@@ -885,8 +885,8 @@ ReportResult write_report(const ReportOptions& o) {
         }
         page.table({"#", "the paper", "test", "values", "verdict"}, rows,
                    "The paper's findings (spec 1.8) against the runs. Probabilities are fractions "
-                   "of the time spent "
-                   "in a layer; velocities are in u*.");
+                   "of the time spent in a layer; velocities are in u*.",
+                   {}, {}, true);
     }
 
     // 7. Published comparisons.

@@ -158,13 +158,22 @@ Fixture build_fixture() {
     stat(kBin.c_str(), &st);
     const std::string stamp = std::to_string(st.st_mtime) + " " + std::to_string(st.st_size);
     const fs::path stamp_file = fx.base / "stamp";
+    // A failure is remembered for this binary too, so the other test processes fail fast.
     auto fail = [&](const std::string& why) {
+        std::ofstream(stamp_file) << "FAILED " << stamp << "\n" << why;
         fx.why = why;
         flock(lock, LOCK_UN);
         close(lock);
         return fx;
     };
-    if (!fs::exists(stamp_file) || slurp(stamp_file) != stamp) {
+    const std::string previous = fs::exists(stamp_file) ? slurp(stamp_file) : "";
+    if (previous.rfind("FAILED " + stamp + "\n", 0) == 0) {
+        fx.why = previous.substr(previous.find('\n') + 1);
+        flock(lock, LOCK_UN);
+        close(lock);
+        return fx;
+    }
+    if (previous != stamp) {
         fs::remove(stamp_file);
         for (const auto& p : {fx.media, fx.full, fx.extras, fx.partial, fx.sweep, fx.study})
             fs::remove_all(p);
@@ -236,11 +245,12 @@ Fixture build_fixture() {
         if (r.code != 0) return fail("report (full): " + r.err);
         r = sh(b + " report" + runs + " --sweep '" + fx.sweep.string() + "' --study '" +
                    fx.study.string() + "' --checks '" + fx.checks.string() + "' --bench '" +
-                   fx.bench.string() + "' --no-pdf -o '" + fx.extras.string() + "'",
+                   fx.bench.string() + "' --no-pdf --rerun-limit 0 -o '" + fx.extras.string() + "'",
                scratch);
         if (r.code != 0) return fail("report (extras): " + r.err);
         r = sh(b + " report --single '" + fx.single.string() + "' --group '" +
-                   fx.incomplete.string() + "' --no-pdf -o '" + fx.partial.string() + "'",
+                   fx.incomplete.string() + "' --no-pdf --rerun-limit 0 -o '" +
+                   fx.partial.string() + "'",
                scratch);
         if (r.code != 0) return fail("report (incomplete): " + r.err);
         std::ofstream(stamp_file) << stamp;
@@ -476,7 +486,9 @@ TEST(ReportFigures, EachFigureHasItsScriptDataAndThreeFormatsAndReRuns) {
     for (const char* ext : {".svg", ".pdf", ".png"})
         EXPECT_TRUE(fs::exists(s / (std::string("fig7_existence_pdf") + ext))) << ext;
     const std::string svg = slurp(s / "fig7_existence_pdf.svg");
-    EXPECT_NE(svg.find("#00AA00"), std::string::npos) << "the restyled colour is drawn";
+    // gnuplot writes colours as padded rgb() triplets.
+    EXPECT_TRUE(std::regex_search(svg, std::regex(R"(rgb\(\s*0,\s*170,\s*0\))")))
+        << "the restyled colour is drawn";
     // The data file is the run's profile: its first column is the bin centres in y/d.
     const std::string dat = slurp(figs / "fig7_existence_pdf.dat");
     EXPECT_NE(dat.find("y/d, p_single, se_single, p_group, se_group"), std::string::npos);
