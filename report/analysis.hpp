@@ -30,7 +30,7 @@ inline constexpr double kMiddleTop = 5.0;     // middle: 2 d to 5 d; the paper's
 inline constexpr double kWellSampled = 0.01;  // a bin enters a velocity fit when p >= this
 inline constexpr double kBreakLow = 4.0, kBreakHigh = 6.0;  // "near y/d = 5"
 inline constexpr double kMinSlopeChange = 0.2;  // an inflection changes the gradient by >= 20 %
-inline constexpr double kSigmas = 2.0;  // a difference counts when beyond 2 standard errors
+inline constexpr double kSigmas = 2.0;          // a difference counts when beyond 2 standard errors
 
 // Least-squares coefficient vectors: the fitted slope of u against y over bins `use`,
 // and, for a hinge fit u = a + b y + c max(0, y - y_b), the coefficient c.

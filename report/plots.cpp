@@ -42,6 +42,7 @@ class DataFile {
 const char* kY = "{/:Italic y}/{/:Italic d}";
 const char* kSingleTitle = "single particle (no collisions)";
 const char* kGroupTitle = "group (with collisions)";
+constexpr double kSparse = 0.005;  // sensitivity panels draw u/u* only where p >= this
 
 double profile_top(const RunData* a, const RunData* b) {
     double top = 1.0;
@@ -526,7 +527,7 @@ Figure plot_sensitivity(const Sweep& sweep, const RunData* baseline, bool pdf) {
     const int cols = std::min<int>(3, std::max<int>(1, int(sweep.keys.size())));
     const int rows = (int(sweep.keys.size()) + cols - 1) / cols;
     f.width = 680;
-    f.height = std::max(300, 250 * rows);
+    f.height = std::max(300, 280 * rows);
     if (baseline) f.sources.push_back(fmt::format("{} (baseline)", baseline->path));
     for (const auto& e : sweep.entries)
         f.sources.push_back(fmt::format("{} ({} = {})", e.run.path, e.key, e.value));
@@ -534,13 +535,18 @@ Figure plot_sensitivity(const Sweep& sweep, const RunData* baseline, bool pdf) {
     df.comment(f.title);
     df.comment(pdf ? "Each block: y/d, p (group run of that sweep point)"
                    : "Each block: y/d, u/u* (group run of that sweep point)");
-    double ymax = 1;
+    df.comment(fmt::format("Velocities only where p >= {:g}: sparser bins are noise.", kSparse));
+    double ymax = 1, xmin = 1e300, xmax = -1e300;
     auto add_series = [&](const RunData& r, const std::string& what) {
         const int idx = df.block(what);
         for (std::size_t i = 0; i < r.stats.bins(); ++i) {
-            const double v = pdf ? r.stats.pdf[i] : r.stats.u[i];
             if (pdf && r.stats.y[i] > r.stats.top() + 0.5) break;
+            const double v = pdf ? r.stats.pdf[i] : r.stats.pdf[i] >= kSparse ? r.stats.u[i] : kNaN;
             df.row({r.stats.y[i], v});
+            if (std::isfinite(v)) {
+                xmin = std::min(xmin, v);
+                xmax = std::max(xmax, v);
+            }
         }
         ymax = std::max(ymax, r.stats.top());
         return idx;
@@ -553,15 +559,21 @@ Figure plot_sensitivity(const Sweep& sweep, const RunData* baseline, bool pdf) {
                 {add_series(e.run, fmt::format("{} = {}", e.key, e.value)), &e});
     ymax = std::ceil((ymax + 0.5) * 2.0) / 2.0;
     f.data = df.text();
+    // Row heights: the panels share the figure evenly; the keys name each panel's assumption.
     std::string b = fmt::format(
-        "set multiplot layout {},{} margins 0.08,0.98,{:.3f},0.95 spacing 0.06,{:.3f}\n", rows,
-        cols, 0.25 / rows, 0.3 / rows);
-    b += fmt::format("set yrange [0:{}]\nset key top right font \",9\" samplen 1.5\n", ymax);
-    b += pdf ? "set xrange [0:*]\n" : "set xrange [*:*]\n";
+        "set multiplot layout {},{} margins 0.08,0.98,{:.3f},0.98 spacing 0.06,{:.3f}\n", rows,
+        cols, 0.2 / rows, 0.2 / rows);
+    b += fmt::format("set yrange [0:{}]\n", ymax);
+    b += pdf ? "set key top right font \",8.5\" samplen 1.5 spacing 1.0\n"
+             : "set key bottom right font \",8.5\" samplen 1.5 spacing 1.0\n";
+    if (xmax > xmin) {
+        const double lo = pdf ? 0.0 : std::floor(xmin * 2.0) / 2.0;
+        const double hi = pdf ? xmax * 1.05 : std::ceil(xmax * 2.0) / 2.0;
+        b += fmt::format("set xrange [{}:{}]\nset xtics {:g}\n", lo, hi, nice_step(hi - lo, pdf ? 4 : 3));
+    }
     for (std::size_t k = 0; k < sweep.keys.size(); ++k) {
         const std::string& key = sweep.keys[k];
         const std::string sym = sweep_symbol(key);
-        b += fmt::format("set title \"{}\" font \",10\"\n", sym);
         b += k % cols == 0 ? fmt::format("set ylabel \"{}\"\n", kY) : "set ylabel \"\"\n";
         b += pdf ? "set xlabel \"{/:Italic p}\"\n" : "set xlabel \"{/:Italic u}/{/:Italic u}_*\"\n";
         std::vector<std::string> plots;

@@ -708,7 +708,7 @@ ReportResult write_report(const ReportOptions& o) {
                                    mismatch(*sc.flow.mean_velocity, *dv.mean_velocity_from_log_law))
                      : ""});
         rows.push_back({"Meyer-Peter &amp; Müller rate", "<i>q</i><sub>B</sub>",
-                        fmt::format("{:.4e} m²/s", dv.mpm_rate),
+                        num(dv.mpm_rate, 5) + " m²/s",
                         fmt::format("at τ<sub>*</sub> = {:g}", dv.tau_star)});
         page.table({"derived quantity", "symbol", "value", "note"}, rows,
                    "Quantities derived from the group scene. Table 1 of the paper is not "
@@ -908,7 +908,7 @@ ReportResult write_report(const ReportOptions& o) {
                                  "8(τ<sub>*</sub> − 0.047)<sup>3/2</sup>"
                                  "√((s−1)gd³), τ<sub>*</sub> = {:g}",
                                  G->run("tau_star")),
-                     plus_minus(q, qe.se) + " m²/s", fmt::format("{:.4e} m²/s", qb),
+                     plus_minus(q, qe.se) + " m²/s", num(qb, 5) + " m²/s",
                      fixed(q / qb, 4),
                      fmt::format("N is set from MPM and the pre-run velocity, so q/q<sub>B</sub> = "
                                  "ū<sub>group</sub>/ū<sub>pre</sub> = {:.4f}/{:.4f} = {:.4f}: the "
@@ -980,7 +980,7 @@ ReportResult write_report(const ReportOptions& o) {
                         files("sensitivity_existence_pdf"));
         page.figure("fig-sens-u", svg("sensitivity_velocity"),
                     "Mean particle velocity u/u* of the group run for each varied assumption "
-                    "(black: baseline)." +
+                    "(black: baseline), drawn where p ≥ 0.005." +
                         files("sensitivity_velocity"));
         std::vector<std::vector<std::string>> rows;
         std::vector<std::string> cls;

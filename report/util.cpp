@@ -70,6 +70,13 @@ std::string fixed(double x, int decimals) {
 std::string plus_minus(double x, double e, int err_sig) {
     if (!std::isfinite(x)) return "—";
     if (!std::isfinite(e) || e <= 0) return num(x, 4);
+    // Very small or large values share one power of ten: (m ± s)×10^k.
+    const double a = std::max(std::fabs(x), e);
+    if (a < 1e-3 || a >= 1e6) {
+        const int k = int(std::floor(std::log10(a)));
+        const double scale = std::pow(10.0, k);
+        return fmt::format("({})×10<sup>{}</sup>", plus_minus(x / scale, e / scale, err_sig), k);
+    }
     const int lead = int(std::floor(std::log10(e)));
     const int decimals = std::max(0, err_sig - 1 - lead);
     if (decimals > 12) return num(x, 4);

@@ -556,7 +556,7 @@ TEST(ReportHtml, OptionalInputsAppearWhenGiven) {
     const fs::path out = scratch_dir("strict") / "r";
     const Result r = sh("'" + kBin + "' report --single '" + fx.single.string() + "' --group '" +
                             fx.group.string() + "' --checks '" + fx.checks.string() +
-                            "' --no-pdf --strict -o '" + out.string() + "'",
+                            "' --no-pdf --rerun-limit 0 --strict -o '" + out.string() + "'",
                         out.parent_path());
     EXPECT_NE(r.code, 0);
     EXPECT_EQ(lines(r.err).size(), 1u) << r.err;
