@@ -68,7 +68,7 @@ void FigureSet::render(int jobs, const std::string& version) {
         gp << fmt::format(
             "if (FORMAT eq \"png\") {{ set terminal pngcairo size {},{} enhanced font \"DejaVu "
             "Sans,24.75\" "
-            "linewidth 4.5 background \"#ffffff\" }}\n",
+            "linewidth 4.5 pointscale 3 background \"#ffffff\" }}\n",
             f.width * 3, f.height * 3);
         gp << "set output " << gp_quote(f.name + ".") << " . FORMAT\n";
         gp << gnuplot_style();

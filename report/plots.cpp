@@ -569,7 +569,8 @@ Figure plot_sensitivity(const Sweep& sweep, const RunData* baseline, bool pdf) {
     if (xmax > xmin) {
         const double lo = pdf ? 0.0 : std::floor(xmin * 2.0) / 2.0;
         const double hi = pdf ? xmax * 1.05 : std::ceil(xmax * 2.0) / 2.0;
-        b += fmt::format("set xrange [{}:{}]\nset xtics {:g}\n", lo, hi, nice_step(hi - lo, pdf ? 4 : 3));
+        b += fmt::format("set xrange [{}:{}]\nset xtics {:g}\n", lo, hi,
+                         nice_step(hi - lo, pdf ? 4 : 3));
     }
     for (std::size_t k = 0; k < sweep.keys.size(); ++k) {
         const std::string& key = sweep.keys[k];

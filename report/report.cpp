@@ -908,8 +908,7 @@ ReportResult write_report(const ReportOptions& o) {
                                  "8(τ<sub>*</sub> − 0.047)<sup>3/2</sup>"
                                  "√((s−1)gd³), τ<sub>*</sub> = {:g}",
                                  G->run("tau_star")),
-                     plus_minus(q, qe.se) + " m²/s", num(qb, 5) + " m²/s",
-                     fixed(q / qb, 4),
+                     plus_minus(q, qe.se) + " m²/s", num(qb, 5) + " m²/s", fixed(q / qb, 4),
                      fmt::format("N is set from MPM and the pre-run velocity, so q/q<sub>B</sub> = "
                                  "ū<sub>group</sub>/ū<sub>pre</sub> = {:.4f}/{:.4f} = {:.4f}: the "
                                  "ratio only shows "
