@@ -12,7 +12,9 @@ namespace bedload::app {
 namespace {
 using json = nlohmann::ordered_json;
 
-json number_or_null(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
+json number_or_null(double x) {
+    return std::isfinite(x) ? json(x) : json(nullptr);
+}
 json vector_or_nulls(const std::vector<double>& v) {
     json a = json::array();
     for (double x : v) a.push_back(number_or_null(x));
@@ -45,19 +47,22 @@ json inspect_json(const std::string& path) {
     }
     j["effects"] = effects;
     auto run_double = [&](const char* name) {
-        return r.has_attr("/run", name) ? number_or_null(r.attr_double("/run", name)) : json(nullptr);
+        return r.has_attr("/run", name) ? number_or_null(r.attr_double("/run", name))
+                                        : json(nullptr);
     };
     j["N"] = r.has_attr("/run", "N") ? json(r.attr_int("/run", "N")) : json(nullptr);
     j["L_m"] = group ? run_double("L_m") : json(nullptr);
     j["dt_s"] = run_double("dt_s");
     j["seed"] = r.has_attr("/run", "seed") ? json(r.attr_int("/run", "seed")) : json(nullptr);
-    j["integrator"] = r.has_attr("/run", "integrator") ? json(r.attr_string("/run", "integrator")) : json(nullptr);
-    j["collision_timing"] =
-        r.has_attr("/run", "collision_timing") ? json(r.attr_string("/run", "collision_timing")) : json(nullptr);
+    j["integrator"] = r.has_attr("/run", "integrator") ? json(r.attr_string("/run", "integrator"))
+                                                       : json(nullptr);
+    j["collision_timing"] = r.has_attr("/run", "collision_timing")
+                                ? json(r.attr_string("/run", "collision_timing"))
+                                : json(nullptr);
     j["t_end_s"] = run_double("t_end_s");
-    j["steps"] = r.has_attr("/run", "steps") ? json(r.attr_int("/run", "steps"))
+    j["steps"] = r.has_attr("/run", "steps")        ? json(r.attr_int("/run", "steps"))
                  : r.has_attr("/", "steps_written") ? json(r.attr_int("/", "steps_written"))
-                                                     : json(nullptr);
+                                                    : json(nullptr);
     auto count = [&](const char* name) {
         return r.has_attr("/counts", name) ? json(r.attr_int("/counts", name)) : json(nullptr);
     };
@@ -69,7 +74,8 @@ json inspect_json(const std::string& path) {
                    {"relaunch_waits", count("relaunch_waits")}};
     json stats;
     auto stat = [&](const char* name) {
-        return r.has_attr("/stats", name) ? number_or_null(r.attr_double("/stats", name)) : json(nullptr);
+        return r.has_attr("/stats", name) ? number_or_null(r.attr_double("/stats", name))
+                                          : json(nullptr);
     };
     if (r.has("/stats/y_over_d")) {
         stats["y_over_d"] = vector_or_nulls(r.doubles("/stats/y_over_d"));
@@ -85,17 +91,20 @@ json inspect_json(const std::string& path) {
     stats["mean_hop_height_over_d"] = stat("mean_hop_height_over_d");
     stats["mean_hop_length_over_d"] = stat("mean_hop_length_over_d");
     stats["mean_hop_duration_s"] = stat("mean_hop_duration_s");
-    stats["hops"] = r.has_attr("/stats", "hops") ? json(r.attr_int("/stats", "hops")) : json(nullptr);
+    stats["hops"] =
+        r.has_attr("/stats", "hops") ? json(r.attr_int("/stats", "hops")) : json(nullptr);
     stats["hops_per_sequence"] = stat("hops_per_sequence");
     stats["transport_rate_m2_s"] = group ? stat("transport_rate_m2_s") : json(nullptr);
     stats["mpm_rate_m2_s"] = group ? run_double("mpm_rate_m2_s") : json(nullptr);
     stats["collisions_per_second"] = group ? stat("collisions_per_second") : json(nullptr);
-    stats["blocks"] = r.has_attr("/stats", "blocks") ? json(r.attr_int("/stats", "blocks")) : json(nullptr);
+    stats["blocks"] =
+        r.has_attr("/stats", "blocks") ? json(r.attr_int("/stats", "blocks")) : json(nullptr);
     stats["duration_s"] = stat("duration_s");
     j["stats"] = stats;
     auto check = [&](const char* name, bool integer) {
         if (!r.has_attr("/checks", name)) return json(nullptr);
-        return integer ? json(r.attr_int("/checks", name)) : number_or_null(r.attr_double("/checks", name));
+        return integer ? json(r.attr_int("/checks", name))
+                       : number_or_null(r.attr_double("/checks", name));
     };
     j["checks"] = {{"nan_count", check("nan_count", true)},
                    {"max_overlap_over_d", check("max_overlap_over_d", false)},
@@ -104,7 +113,8 @@ json inspect_json(const std::string& path) {
                    {"max_relative_energy_gain", check("max_relative_energy_gain", false)}};
     json timing = json::object();
     if (r.has("/timing"))
-        for (const auto& name : r.attr_names("/timing")) timing[name] = number_or_null(r.attr_double("/timing", name));
+        for (const auto& name : r.attr_names("/timing"))
+            timing[name] = number_or_null(r.attr_double("/timing", name));
     j["timing"] = timing;
     return j;
 }

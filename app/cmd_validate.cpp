@@ -19,8 +19,10 @@ struct Check {
 // Predicted run-file size, from the output settings (trajectories dominate).
 double predicted_bytes(const Scene& s, double n) {
     const double dt = s.numerics.dt;
-    double t0 = s.output.t_start.value_or(0.0), t1 = std::min(s.output.t_stop.value_or(s.run.t_end), s.run.t_end);
-    const double frames = s.output.trajectories ? std::max(0.0, (t1 - t0) / (dt * s.run.output_stride)) + 1 : 0;
+    double t0 = s.output.t_start.value_or(0.0),
+           t1 = std::min(s.output.t_stop.value_or(s.run.t_end), s.run.t_end);
+    const double frames =
+        s.output.trajectories ? std::max(0.0, (t1 - t0) / (dt * s.run.output_stride)) + 1 : 0;
     const double m = s.output.particles.empty() ? n : double(s.output.particles.size());
     const double traj = frames * (8.0 + m * 4.0 * (s.output.float32 ? 4.0 : 8.0));
     // Events: a hop of ~0.1 s per particle and a few collisions; 29 bytes per event.
@@ -40,7 +42,8 @@ std::string human_bytes(double b) {
 void register_validate(CLI::App& app) {
     auto scene_path = std::make_shared<std::string>();
     auto overrides = std::make_shared<std::vector<std::string>>();
-    CLI::App* cmd = app.add_subcommand("validate", "Check a scene and print its derived quantities and warnings");
+    CLI::App* cmd = app.add_subcommand(
+        "validate", "Check a scene and print its derived quantities and warnings");
     cmd->add_option("scene", *scene_path, "SCENE.yaml")->required();
     cmd->add_option("--set", *overrides, "override a scene key: key.path=value (YAML value)");
     cmd->callback([scene_path, overrides]() {
@@ -50,65 +53,81 @@ void register_validate(CLI::App& app) {
         fmt::print("scene {} ({}): valid\n", s.name, *scene_path);
         fmt::print("effects: ");
         for (const auto& e : s.effects.names()) fmt::print("{} ", e);
-        fmt::print("\n\nderived quantities (precedence of spec 1.7: u* drives the flow, tau* the count)\n");
-        fmt::print("  tau* from u*           {:.4g}   = u*^2 / ((s-1) g d)\n", d.tau_star_from_u_star);
+        fmt::print(
+            "\n\nderived quantities (precedence of spec 1.7: u* drives the flow, tau* the "
+            "count)\n");
+        fmt::print("  tau* from u*           {:.4g}   = u*^2 / ((s-1) g d)\n",
+                   d.tau_star_from_u_star);
         fmt::print("  tau* used for MPM      {:.4g}   ({})\n", d.tau_star,
                    s.flow.tau_star ? "flow.tau_star" : "derived from u*");
         fmt::print("  settling speed w_s     {:.4g} m/s = {:.3g} u*\n", d.settling_speed,
                    s.flow.u_star > 0 ? d.settling_speed / s.flow.u_star : NAN);
-        fmt::print("  stop speed v_stop      {:.4g} m/s (climbs {} d)\n", d.stop_speed, s.bed.stop_protrusion_d);
-        fmt::print("  relaxation time tau_p  {:.4g} s  (Stokes limit {:.4g} s)\n", d.relaxation_time,
-                   d.stokes_relaxation_time);
+        fmt::print("  stop speed v_stop      {:.4g} m/s (climbs {} d)\n", d.stop_speed,
+                   s.bed.stop_protrusion_d);
+        fmt::print("  relaxation time tau_p  {:.4g} s  (Stokes limit {:.4g} s)\n",
+                   d.relaxation_time, d.stokes_relaxation_time);
         const double ratio = s.numerics.dt / d.relaxation_time;
         fmt::print("  dt / tau_p             {:.4g}   (dt = {} s, {})\n", ratio, s.numerics.dt,
                    to_string(s.numerics.integrator));
         if (s.mode == Mode::group)
-            fmt::print("  MPM rate q_B           {:.4g} m^2/s (Meyer-Peter & Mueller 1948)\n", d.mpm_rate);
+            fmt::print("  MPM rate q_B           {:.4g} m^2/s (Meyer-Peter & Mueller 1948)\n",
+                       d.mpm_rate);
         if (d.u_star_from_depth_slope)
             fmt::print("  sqrt(g h I_e)          {:.4g} m/s\n", *d.u_star_from_depth_slope);
         if (d.mean_velocity_from_log_law)
             fmt::print("  depth-mean log law U_m {:.4g} m/s\n", *d.mean_velocity_from_log_law);
 
         std::vector<Check> checks;
-        if (s.flow.tau_star) checks.push_back({"flow.tau_star", "u*^2/((s-1) g d)", *s.flow.tau_star, d.tau_star_from_u_star});
+        if (s.flow.tau_star)
+            checks.push_back(
+                {"flow.tau_star", "u*^2/((s-1) g d)", *s.flow.tau_star, d.tau_star_from_u_star});
         if (d.u_star_from_depth_slope)
-            checks.push_back({"flow.u_star", "sqrt(g h I_e)", s.flow.u_star, *d.u_star_from_depth_slope});
+            checks.push_back(
+                {"flow.u_star", "sqrt(g h I_e)", s.flow.u_star, *d.u_star_from_depth_slope});
         if (s.flow.mean_velocity && d.mean_velocity_from_log_law)
-            checks.push_back({"flow.mean_velocity", "the depth-averaged log law", *s.flow.mean_velocity,
-                              *d.mean_velocity_from_log_law});
+            checks.push_back({"flow.mean_velocity", "the depth-averaged log law",
+                              *s.flow.mean_velocity, *d.mean_velocity_from_log_law});
         fmt::print("\nwarnings\n");
         int warnings = 0;
         for (const auto& c : checks) {
-            const double rel = std::abs(c.stated - c.derived) / std::max(std::abs(c.derived), 1e-300);
+            const double rel =
+                std::abs(c.stated - c.derived) / std::max(std::abs(c.derived), 1e-300);
             if (rel > 0.05) {
-                fmt::print("  warning: {} = {:.4g} differs from {} = {:.4g} by {:.1f} %\n", c.stated_name,
-                           c.stated, c.derived_name, c.derived, 100 * rel);
+                fmt::print("  warning: {} = {:.4g} differs from {} = {:.4g} by {:.1f} %\n",
+                           c.stated_name, c.stated, c.derived_name, c.derived, 100 * rel);
                 ++warnings;
             }
         }
         // RK4's stability limit for linear decay is |lambda dt| < 2.785.
         if (s.effects.drag && ratio > 2.7) {
-            fmt::print("  warning: dt = {} s is {:.3g} relaxation times: explicit {} diverges for stiff drag; "
-                       "reduce numerics.dt below {:.3g} s\n",
-                       s.numerics.dt, ratio, to_string(s.numerics.integrator), 2.0 * d.relaxation_time);
+            fmt::print(
+                "  warning: dt = {} s is {:.3g} relaxation times: explicit {} diverges for stiff "
+                "drag; "
+                "reduce numerics.dt below {:.3g} s\n",
+                s.numerics.dt, ratio, to_string(s.numerics.integrator), 2.0 * d.relaxation_time);
             ++warnings;
         }
         if (warnings == 0) fmt::print("  none\n");
 
-        const double n = s.particles.count ? double(*s.particles.count)
-                         : !s.particles.initial.empty() ? double(s.particles.initial.size())
-                         : s.mode == Mode::single ? 1.0
-                         // Estimate with u_p ~ 5 u* until the pre-run measures it.
-                         : std::max(1.0, d.mpm_rate * s.domain.length.value_or(s.domain.initial_length) /
-                                             (kShape3 * dd * dd * 5.0 * s.flow.u_star));
+        const double n =
+            s.particles.count              ? double(*s.particles.count)
+            : !s.particles.initial.empty() ? double(s.particles.initial.size())
+            : s.mode == Mode::single
+                ? 1.0
+                // Estimate with u_p ~ 5 u* until the pre-run measures it.
+                : std::max(1.0, d.mpm_rate * s.domain.length.value_or(s.domain.initial_length) /
+                                    (kShape3 * dd * dd * 5.0 * s.flow.u_star));
         const double bytes = predicted_bytes(s, n);
-        fmt::print("\noutput\n  particles ~{:.0f}{}\n  predicted run file size {} (uncompressed upper bound)\n", n,
-                   s.particles.count || s.mode == Mode::single ? "" : " (estimated with u_p = 5 u*)",
-                   human_bytes(bytes));
+        fmt::print(
+            "\noutput\n  particles ~{:.0f}{}\n  predicted run file size {} (uncompressed upper "
+            "bound)\n",
+            n, s.particles.count || s.mode == Mode::single ? "" : " (estimated with u_p = 5 u*)",
+            human_bytes(bytes));
         std::error_code ec;
         const auto space = std::filesystem::space(".", ec);
         if (!ec && bytes > 0.9 * double(space.available))
-            fmt::print("  warning: the run file may fill the disk ({} free)\n", human_bytes(double(space.available)));
+            fmt::print("  warning: the run file may fill the disk ({} free)\n",
+                       human_bytes(double(space.available)));
     });
 }
 

@@ -15,12 +15,12 @@ nlohmann::ordered_json inspect_json(const std::string& run_path);
 
 // A progress bar on stderr, drawn only when stderr is a terminal.
 class ProgressBar {
-public:
+  public:
     explicit ProgressBar(std::string label);
     ~ProgressBar();
     void update(double fraction);
 
-private:
+  private:
     std::string label_;
     bool enabled_;
     int last_ = -1;

@@ -7,7 +7,8 @@
 #include "app/commands.hpp"
 
 int main(int argc, char** argv) {
-    CLI::App app{"bedload: bed-load particles as a granular material (Gotoh, Tsujimoto & Nakagawa)"};
+    CLI::App app{
+        "bedload: bed-load particles as a granular material (Gotoh, Tsujimoto & Nakagawa)"};
     app.require_subcommand(1);
     app.set_version_flag("--version", std::string(BEDLOAD_VERSION));
     bedload::app::register_run(app);

@@ -42,7 +42,8 @@ BedContact find_bed_contact(const BedParams& p, const Segment& seg, double r_min
         hit.r = r;
         hit.position = seg.position(r);
         hit.virtual_rebound_angle = stream.uniform(-p.alpha_max, p.alpha_max);
-        hit.normal = Vec2(-std::sin(hit.virtual_rebound_angle), std::cos(hit.virtual_rebound_angle));
+        hit.normal =
+            Vec2(-std::sin(hit.virtual_rebound_angle), std::cos(hit.virtual_rebound_angle));
         return hit;
     }
     if (!patch) return hit;

@@ -38,7 +38,9 @@ inline double virtual_rebound_angle(const Vec2& normal) {
 }
 
 // Saltation stops when the outgoing vertical speed cannot climb a protrusion (spec 1.3).
-inline bool saltation_stops(const Vec2& v_out, double stop_speed) { return v_out.y() < stop_speed; }
+inline bool saltation_stops(const Vec2& v_out, double stop_speed) {
+    return v_out.y() < stop_speed;
+}
 
 struct BedContact {
     double r = -1.0;  // step fraction of the contact, < 0 when none

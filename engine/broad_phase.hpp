@@ -12,7 +12,7 @@
 namespace bedload {
 
 class BroadPhase {
-public:
+  public:
     explicit BroadPhase(bool all_pairs = false) : all_pairs_(all_pairs) {}
 
     // Sorts the particles by their start-of-step x (wrapped into [0, L) when periodic).
@@ -28,8 +28,8 @@ public:
             const std::uint32_t id = order_[k];
             const double key = x[id];
             std::size_t m = k;
-            while (m > 0 && (x[order_[m - 1]] > key ||
-                             (x[order_[m - 1]] == key && order_[m - 1] > id))) {
+            while (m > 0 &&
+                   (x[order_[m - 1]] > key || (x[order_[m - 1]] == key && order_[m - 1] > id))) {
                 order_[m] = order_[m - 1];
                 --m;
             }
@@ -58,7 +58,7 @@ public:
     const std::vector<std::uint32_t>& order() const { return order_; }
     bool all_pairs() const { return all_pairs_; }
 
-private:
+  private:
     template <class F>
     void scan(double lo, double hi, F& f) const {
         auto first = std::lower_bound(keys_.begin(), keys_.end(), lo);

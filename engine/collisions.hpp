@@ -12,8 +12,8 @@ struct CollisionParams {
 };
 
 struct PairResponse {
-    Vec2 v1, v2;             // outgoing velocities
-    bool elastic_fallback;   // f_p was replaced by 1
+    Vec2 v1, v2;            // outgoing velocities
+    bool elastic_fallback;  // f_p was replaced by 1
 };
 
 // Eq. 10 in vector form, for equal masses: the centre-of-mass velocity is kept; the
@@ -25,7 +25,7 @@ inline PairResponse collide(const CollisionParams& p, const Vec2& v1, const Vec2
     const Vec2 rel = v1 - v2;
     const double rel_n = rel.dot(normal);
     const Vec2 rel_t = rel - rel_n * normal;
-    const bool fallback = -rel_n < p.elastic_below;
+    const bool fallback = rel_n < 0.0 && -rel_n < p.elastic_below;
     const double f = fallback ? 1.0 : p.f_p;
     const Vec2 out = p.e_p * rel_t - f * rel_n * normal;
     return {centre + 0.5 * out, centre - 0.5 * out, fallback};

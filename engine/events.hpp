@@ -4,8 +4,14 @@
 
 namespace bedload {
 
-enum class EventKind : std::uint8_t { bed_impact = 0, particle_collision = 1, stop = 2, relaunch = 3 };
-inline constexpr const char* kEventKindNames = "0=bed_impact,1=particle_collision,2=stop,3=relaunch";
+enum class EventKind : std::uint8_t {
+    bed_impact = 0,
+    particle_collision = 1,
+    stop = 2,
+    relaunch = 3
+};
+inline constexpr const char* kEventKindNames =
+    "0=bed_impact,1=particle_collision,2=stop,3=relaunch";
 
 struct Event {
     double t;

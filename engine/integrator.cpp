@@ -40,14 +40,22 @@ template <IntegratorKind Kind>
 AdvanceFn select_forces(const Effects& e) {
     const int key = (e.drag ? 4 : 0) | (e.gravity ? 2 : 0) | (e.lift ? 1 : 0);
     switch (key) {
-        case 0: return &advance<Kind, false, false, false>;
-        case 1: return &advance<Kind, false, false, true>;
-        case 2: return &advance<Kind, false, true, false>;
-        case 3: return &advance<Kind, false, true, true>;
-        case 4: return &advance<Kind, true, false, false>;
-        case 5: return &advance<Kind, true, false, true>;
-        case 6: return &advance<Kind, true, true, false>;
-        default: return &advance<Kind, true, true, true>;
+        case 0:
+            return &advance<Kind, false, false, false>;
+        case 1:
+            return &advance<Kind, false, false, true>;
+        case 2:
+            return &advance<Kind, false, true, false>;
+        case 3:
+            return &advance<Kind, false, true, true>;
+        case 4:
+            return &advance<Kind, true, false, false>;
+        case 5:
+            return &advance<Kind, true, false, true>;
+        case 6:
+            return &advance<Kind, true, true, false>;
+        default:
+            return &advance<Kind, true, true, true>;
     }
 }
 
@@ -55,9 +63,12 @@ AdvanceFn select_forces(const Effects& e) {
 
 AdvanceFn select_advance(IntegratorKind kind, const Effects& effects) {
     switch (kind) {
-        case IntegratorKind::euler: return select_forces<IntegratorKind::euler>(effects);
-        case IntegratorKind::heun: return select_forces<IntegratorKind::heun>(effects);
-        case IntegratorKind::rk4: break;
+        case IntegratorKind::euler:
+            return select_forces<IntegratorKind::euler>(effects);
+        case IntegratorKind::heun:
+            return select_forces<IntegratorKind::heun>(effects);
+        case IntegratorKind::rk4:
+            break;
     }
     return select_forces<IntegratorKind::rk4>(effects);
 }

@@ -10,7 +10,8 @@ struct Physics;
 
 // One step of (x, y, u, v)' = (u, v, a(y, u, v)).
 template <IntegratorKind Kind, class Accel>
-inline void integrate_one(const Accel& accel, double dt, double& x, double& y, double& u, double& v) {
+inline void integrate_one(const Accel& accel, double dt, double& x, double& y, double& u,
+                          double& v) {
     if constexpr (Kind == IntegratorKind::euler) {
         double ax, ay;
         accel(y, u, v, ax, ay);

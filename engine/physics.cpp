@@ -9,7 +9,8 @@ Physics::Physics(const Scene& sc) {
     nu = sc.fluid.viscosity;
     added_mass = sc.effects.added_mass ? sc.sediment.added_mass_coefficient : 0.0;
     cd_inf = sc.sediment.drag_coefficient_inf;
-    flow = LogLawFlow{sc.flow.u_star, sc.flow.kappa, sc.flow.log_origin_d * d, sc.flow.roughness_d * d};
+    flow = LogLawFlow{sc.flow.u_star, sc.flow.kappa, sc.flow.log_origin_d * d,
+                      sc.flow.roughness_d * d};
     const double inertia = s + added_mass;
     drag_quadratic = sc.effects.drag ? 3.0 * cd_inf / (4.0 * inertia * d) : 0.0;
     drag_linear = sc.effects.drag ? 3.0 * 24.0 * nu / (4.0 * inertia * d * d) : 0.0;
@@ -37,7 +38,8 @@ Derived derive(const Scene& sc) {
     out.settling_speed = cd > 0 ? (-b + std::sqrt(b * b + 4.0 * cd * c)) / (2.0 * cd) : c / b;
     out.relaxation_time = 4.0 * (s + cm) * d / (3.0 * (2.0 * cd * out.settling_speed + b));
     out.stokes_relaxation_time = (s + cm) * d * d / (18.0 * nu);
-    out.stop_speed = std::sqrt(2.0 * kGravity * (s - 1.0) / (s + cm) * sc.bed.stop_protrusion_d * d);
+    out.stop_speed =
+        std::sqrt(2.0 * kGravity * (s - 1.0) / (s + cm) * sc.bed.stop_protrusion_d * d);
     out.mpm_rate = mpm_rate(out.tau_star, s, d);
     if (sc.flow.depth && sc.flow.slope)
         out.u_star_from_depth_slope = std::sqrt(kGravity * *sc.flow.depth * *sc.flow.slope);

@@ -8,10 +8,10 @@ namespace bedload {
 
 // What a stream is for; part of the key so that streams never overlap.
 enum class StreamDomain : std::uint32_t {
-    particle = 0,   // rebound angles, bed phases, turbulence of a group particle
-    prerun = 1,     // the single-particle pre-run
-    bed_jitter = 2, // vertical jitter of individual bed grains (random access)
-    placement = 3,  // initial positions and states of a group
+    particle = 0,    // rebound angles, bed phases, turbulence of a group particle
+    prerun = 1,      // the single-particle pre-run
+    bed_jitter = 2,  // vertical jitter of individual bed grains (random access)
+    placement = 3,   // initial positions and states of a group
 };
 
 // Philox4x32-10 (Salmon et al., SC'11): a bijection of a 128-bit counter under a 64-bit key.
@@ -31,7 +31,8 @@ struct Philox4x32 {
         k[1] += 0xBB67AE85u;
     }
     // Returns 64 of the 128 output bits.
-    static std::uint64_t hash(std::uint64_t seed, std::uint64_t counter_lo, std::uint64_t counter_hi) {
+    static std::uint64_t hash(std::uint64_t seed, std::uint64_t counter_lo,
+                              std::uint64_t counter_hi) {
         std::uint32_t c[4] = {std::uint32_t(counter_lo), std::uint32_t(counter_lo >> 32),
                               std::uint32_t(counter_hi), std::uint32_t(counter_hi >> 32)};
         std::uint32_t k[2] = {std::uint32_t(seed), std::uint32_t(seed >> 32)};

@@ -46,8 +46,8 @@ struct Scene {
     Mode mode = Mode::single;
 
     struct Fluid {
-        double density = 1000.0;   // rho [kg/m^3]
-        double viscosity = 1.0e-6; // nu [m^2/s]
+        double density = 1000.0;    // rho [kg/m^3]
+        double viscosity = 1.0e-6;  // nu [m^2/s]
         bool operator==(const Fluid&) const = default;
     } fluid;
 
@@ -60,33 +60,33 @@ struct Scene {
     } sediment;
 
     struct Flow {
-        double u_star = 0.116;               // friction velocity [m/s]; drives the flow
-        std::optional<double> tau_star;      // drives the MPM count when given
-        std::optional<double> depth;         // informational [m]
-        std::optional<double> slope;         // informational
-        std::optional<double> mean_velocity; // informational [m/s]
-        double log_origin_d = -0.25;         // y0 / d (assumption, spec 1.1)
-        double roughness_d = 1.0;            // ks / d (assumption, spec 1.1)
-        double kappa = 0.4;                  // von Karman constant
+        double u_star = 0.116;                // friction velocity [m/s]; drives the flow
+        std::optional<double> tau_star;       // drives the MPM count when given
+        std::optional<double> depth;          // informational [m]
+        std::optional<double> slope;          // informational
+        std::optional<double> mean_velocity;  // informational [m/s]
+        double log_origin_d = -0.25;          // y0 / d (assumption, spec 1.1)
+        double roughness_d = 1.0;             // ks / d (assumption, spec 1.1)
+        double kappa = 0.4;                   // von Karman constant
         bool operator==(const Flow&) const = default;
     } flow;
 
     struct Bed {
         BedModel model = BedModel::geometric;
-        double spacing_d = 1.0;         // grain spacing lambda (in d)
-        double jitter_d = 0.0;          // vertical grain jitter (in d), below the crest
-        double e = 0.75;                // tangential restitution (eq. 4)
-        double f = 0.65;                // normal restitution (eq. 4)
-        double stop_protrusion_d = 0.1; // stop threshold protrusion (in d)
-        double alpha_max_deg = 30.0;    // for model: uniform
+        double spacing_d = 1.0;          // grain spacing lambda (in d)
+        double jitter_d = 0.0;           // vertical grain jitter (in d), below the crest
+        double e = 0.75;                 // tangential restitution (eq. 4)
+        double f = 0.65;                 // normal restitution (eq. 4)
+        double stop_protrusion_d = 0.1;  // stop threshold protrusion (in d)
+        double alpha_max_deg = 30.0;     // for model: uniform
         bool operator==(const Bed&) const = default;
     } bed;
 
     struct Particles {
-        std::optional<int> count;        // nullopt = auto (MPM)
-        double e_p = 0.9;                // tangential restitution (eq. 10)
-        double f_p = 0.8;                // normal restitution (eq. 10)
-        double elastic_below = 1.0e-4;   // inelastic-collapse remedy [m/s]
+        std::optional<int> count;       // nullopt = auto (MPM)
+        double e_p = 0.9;               // tangential restitution (eq. 10)
+        double f_p = 0.8;               // normal restitution (eq. 10)
+        double elastic_below = 1.0e-4;  // inelastic-collapse remedy [m/s]
         double pickup_u_ustar = 0.0;
         double pickup_v_ustar = 2.0;
         double pickup_y_d = 0.5;
@@ -135,7 +135,7 @@ struct Scene {
         bool float32 = false;
         bool events = true;
         std::optional<double> events_t_start, events_t_stop;
-        std::vector<int> events_particles;      // empty = all
+        std::vector<int> events_particles;  // empty = all
         bool operator==(const Output&) const = default;
     } output;
 
@@ -149,7 +149,7 @@ struct Scene {
         double interval = 0.02;
         std::optional<double> start;  // nullopt = the last frames of the run
         int width = 1280;
-        std::optional<int> height;    // nullopt = from the layer height
+        std::optional<int> height;  // nullopt = from the layer height
         ColorBy color_by = ColorBy::speed;
         bool arrows = false;
         int trails = 0;  // past positions drawn per particle

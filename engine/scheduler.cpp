@@ -100,12 +100,13 @@ void ContactScheduler::schedule_bed(ParticleArrays& s, std::uint32_t i) {
     if (bed_.model == BedModel::geometric && !s.patch_active[i]) {
         // The centre descends through the contact level: a fresh patch of bed (spec 1.3).
         double x_cross = start.x();
-        if (start.y() > level) x_cross += (end.x() - start.x()) * (start.y() - level) / (start.y() - end.y());
+        if (start.y() > level)
+            x_cross += (end.x() - start.x()) * (start.y() - level) / (start.y() - end.y());
         s.patch_active[i] = 1;
         s.patch_origin[i] = x_cross - rng.uniform() * bed_.spacing;
         ++s.patch_count[i];
     }
-    const BedPatch patch{s.patch_origin[i], i, s.patch_count[i]};
+    const BedPatch patch{s.patch_origin[i], s.id[i], s.patch_count[i]};
     const BedContact hit = find_bed_contact(bed_, sg, sg.r0, &patch, rng);
     if (hit.r < 0.0) return;
     Candidate c{hit.r, 0, i, i, version_[i], version_[i], hit};
@@ -126,8 +127,10 @@ void ContactScheduler::schedule_pair(std::uint32_t i, std::uint32_t j) {
     }
     const double r = first_touch(q, w, physics_.d, std::max(si.r0, sj.r0));
     if (r < 0.0) return;
+    // Paper mode skips a pair whose interpolated velocities already separate; ordered mode
+    // keeps it so that apply_pair can straighten both paths there (no overlap is left).
     const Vec2 normal = (q + w * r).normalized();
-    if (!approaching(si.velocity(r), sj.velocity(r), normal)) return;
+    if (paper_mode_ && !approaching(si.velocity(r), sj.velocity(r), normal)) return;
     Candidate c{r, 1, std::min(i, j), std::max(i, j), 0, 0, {}};
     c.version_i = version_[c.i];
     c.version_j = version_[c.j];
@@ -144,7 +147,8 @@ void ContactScheduler::schedule_particle(ParticleArrays& s, std::uint32_t i) {
     });
 }
 
-void ContactScheduler::apply_bed(ParticleArrays& s, const Candidate& c, std::vector<Event>& events) {
+void ContactScheduler::apply_bed(ParticleArrays& s, const Candidate& c,
+                                 std::vector<Event>& events) {
     const std::uint32_t i = c.i;
     Segment& sg = seg_[i];
     const Vec2 v_in = sg.velocity(c.r);
@@ -158,8 +162,8 @@ void ContactScheduler::apply_bed(ParticleArrays& s, const Candidate& c, std::vec
     events.push_back(ev);
     if (bed_.stopping && saltation_stops(v_out, bed_.stop_speed)) {
         ++counters_.stops;
-        events.push_back(Event{t, EventKind::stop, std::int32_t(i), -1, c.bed.position.x(),
-                               c.bed.position.y()});
+        events.push_back(
+            Event{t, EventKind::stop, std::int32_t(i), -1, c.bed.position.x(), c.bed.position.y()});
         s.resting[i] = 1;
         sg = Segment::straight(c.bed.position, Vec2::Zero(), c.r, dt_);
     } else {
@@ -174,7 +178,8 @@ void ContactScheduler::apply_bed(ParticleArrays& s, const Candidate& c, std::vec
     grow_hull(i);
 }
 
-void ContactScheduler::apply_pair(ParticleArrays& /*s*/, const Candidate& c, std::vector<Event>& events) {
+void ContactScheduler::apply_pair(ParticleArrays& /*s*/, const Candidate& c,
+                                  std::vector<Event>& events) {
     const std::uint32_t i = c.i, j = c.j;
     Segment& si = seg_[i];
     Segment& sj = seg_[j];
@@ -183,12 +188,23 @@ void ContactScheduler::apply_pair(ParticleArrays& /*s*/, const Candidate& c, std
     const Vec2 pj_image = pj + Vec2(shift, 0.0);
     const Vec2 normal = (pi - pj_image).normalized();
     const Vec2 vi = si.velocity(c.r), vj = sj.velocity(c.r);
-    if (!approaching(vi, vj, normal)) return;
+    if (!approaching(vi, vj, normal)) {
+        // The chords touch while the velocities already separate: no collision, but both
+        // continue straight from here so the chords do not run into each other.
+        if (paper_mode_) return;
+        si = Segment::straight(pi, vi, c.r, dt_);
+        sj = Segment::straight(pj, vj, c.r, dt_);
+        ++version_[i];
+        ++version_[j];
+        grow_hull(i);
+        grow_hull(j);
+        return;
+    }
     const PairResponse out = collide(pair_, vi, vj, normal);
 
     const double m = physics_.mass;
-    Event ev{t0_ + c.r * dt_, EventKind::particle_collision, std::int32_t(i), std::int32_t(j),
-             0.5 * (pi.x() + pj_image.x()), 0.5 * (pi.y() + pj_image.y())};
+    Event ev{t0_ + c.r * dt_, EventKind::particle_collision, std::int32_t(i),
+             std::int32_t(j), 0.5 * (pi.x() + pj_image.x()), 0.5 * (pi.y() + pj_image.y())};
     const Vec2 p_before = m * (vi + vj), p_after = m * (out.v1 + out.v2);
     const double scale = m * (vi.norm() + vj.norm());
     ev.momentum_error = scale > 0 ? (p_after - p_before).norm() / scale : 0.0;
@@ -257,8 +273,8 @@ void ContactScheduler::resolve(ParticleArrays& s, double t, double dt, std::vect
         }
     }
 
-    const std::uint64_t budget =
-        std::uint64_t(scene_.numerics.max_contacts_per_particle) * std::uint64_t(std::max<std::size_t>(n, 1));
+    const std::uint64_t budget = std::uint64_t(scene_.numerics.max_contacts_per_particle) *
+                                 std::uint64_t(std::max<std::size_t>(n, 1));
     std::uint64_t processed = 0;
     while (!heap_.empty()) {
         std::pop_heap(heap_.begin(), heap_.end(), std::greater<Candidate>());

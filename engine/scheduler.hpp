@@ -22,15 +22,15 @@ namespace bedload {
 struct ContactCounters {
     std::uint64_t bed_impacts = 0, particle_collisions = 0, stops = 0, relaunches = 0;
     std::uint64_t elastic_fallbacks = 0, relaunch_waits = 0, pinned = 0;
-    std::uint64_t energy_gains = 0;     // collisions whose kinetic energy rose beyond rounding
-    double max_overlap = 0.0;           // [m], measured at the start of every step
-    double max_momentum_error = 0.0;    // max |d(p1+p2)| / (|p1| + |p2|)
+    std::uint64_t energy_gains = 0;   // collisions whose kinetic energy rose beyond rounding
+    double max_overlap = 0.0;         // [m], measured at the start of every step
+    double max_momentum_error = 0.0;  // max |d(p1+p2)| / (|p1| + |p2|)
     double max_relative_energy_gain = 0.0;
     std::uint64_t max_events_in_step = 0;
 };
 
 class ContactScheduler {
-public:
+  public:
     ContactScheduler(const Scene& scene, const Physics& physics, const Derived& derived,
                      StreamDomain stream_domain, bool all_pairs_broad_phase = false);
 
@@ -50,7 +50,7 @@ public:
     double pair_seconds() const { return pair_seconds_; }
     ContactCounters& counters() { return counters_; }
 
-private:
+  private:
     struct Candidate {
         double r;
         std::uint8_t kind;  // 0 bed, 1 pair
@@ -72,7 +72,7 @@ private:
     void apply_pair(ParticleArrays& s, const Candidate& c, std::vector<Event>& events);
     void grow_hull(std::uint32_t i);
     Stream stream(ParticleArrays& s, std::uint32_t i) {
-        return Stream{seed_, domain_, i, &s.draws[i]};
+        return Stream{seed_, domain_, s.id[i], &s.draws[i]};
     }
 
     const Scene& scene_;
@@ -92,7 +92,7 @@ private:
     std::vector<std::uint32_t> bed_contacts_;
     std::vector<double> hull_lo_, hull_hi_;
     double max_excursion_ = 0.0;
-    std::vector<Candidate> heap_;             // min-heap on (r, kind, i, j)
+    std::vector<Candidate> heap_;            // min-heap on (r, kind, i, j)
     std::vector<std::uint64_t> paper_done_;  // sorted pair keys collided this step (paper mode)
     ContactCounters counters_;
     double bed_seconds_ = 0, pair_seconds_ = 0;

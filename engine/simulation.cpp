@@ -30,7 +30,8 @@ struct StepPlan {
 };
 
 void check_interrupt(const RunControl& control) {
-    if (control.interrupt && control.interrupt->load()) throw Interrupted("interrupted by a signal");
+    if (control.interrupt && control.interrupt->load())
+        throw Interrupted("interrupted by a signal");
 }
 
 }  // namespace
@@ -76,10 +77,11 @@ void Engine::step(std::uint64_t step_index, bool counting) {
     times_.statistics += seconds_since(t0);
     if (nan_count_ > 0) {
         const double ratio = dt_ / derived_.relaxation_time;
-        throw std::runtime_error(fmt::format(
-            "non-finite particle state at t = {:.6g} s: the integration diverged (dt/tau_p = {:.3g}); "
-            "reduce numerics.dt below tau_p = {:.3g} s",
-            t + dt_, ratio, derived_.relaxation_time));
+        throw std::runtime_error(
+            fmt::format("non-finite particle state at t = {:.6g} s: the integration diverged "
+                        "(dt/tau_p = {:.3g}); "
+                        "reduce numerics.dt below tau_p = {:.3g} s",
+                        t + dt_, ratio, derived_.relaxation_time));
     }
 }
 
@@ -105,13 +107,15 @@ Prerun run_prerun(const Scene& scene, const RunControl& control) {
         const bool counting = done >= plan.spin_up;
         engine.step(done, counting);
         ++done;
-        if (counting && done % kSampleStride == 0 && !s.resting[0] && out.samples.size() < kMaxSamples)
+        if (counting && done % kSampleStride == 0 && !s.resting[0] &&
+            out.samples.size() < kMaxSamples)
             out.samples.push_back(InitialState{0.0, s.y[0], s.u[0], s.v[0]});
         if (plan.block_ends(done) && engine.statistics().end_block()) {
             out.converged = true;
             break;
         }
-        if (control.progress && done % 1000 == 0) control.progress(double(done) / double(plan.total));
+        if (control.progress && done % 1000 == 0)
+            control.progress(double(done) / double(plan.total));
     }
     out.simulated = double(done) * single.numerics.dt;
     out.summary = engine.statistics().cumulative();
@@ -134,10 +138,11 @@ Scene resolve_scene(const Scene& scene, std::optional<Prerun>& prerun, const Run
     }
     prerun = run_prerun(scene, control);
     if (!(prerun->mean_u > 0.0) || prerun->samples.empty())
-        throw std::runtime_error(fmt::format(
-            "the single-particle pre-run did not saltate (mean velocity {:.3g} m/s after {:.3g} s); "
-            "the particle count from MPM needs a moving particle",
-            prerun->mean_u, prerun->simulated));
+        throw std::runtime_error(
+            fmt::format("the single-particle pre-run did not saltate (mean velocity {:.3g} m/s "
+                        "after {:.3g} s); "
+                        "the particle count from MPM needs a moving particle",
+                        prerun->mean_u, prerun->simulated));
     const Derived der = derive(scene);
     const double d = scene.sediment.diameter;
     // Spec 1.6 step 2: N = q_B L / (A3 d^2 u_p), rounded; L adjusted so N is exact.
@@ -148,9 +153,10 @@ Scene resolve_scene(const Scene& scene, std::optional<Prerun>& prerun, const Run
     }
     if (!scene.domain.length) eff.domain.length = double(*eff.particles.count) / per_length;
     if (*eff.domain.length < 4 * d)
-        throw InputError(fmt::format("the adjusted domain length {:.4g} m is shorter than 4 d; raise "
-                                     "domain.initial_length",
-                                     *eff.domain.length));
+        throw InputError(
+            fmt::format("the adjusted domain length {:.4g} m is shorter than 4 d; raise "
+                        "domain.initial_length",
+                        *eff.domain.length));
     return eff;
 }
 
@@ -173,9 +179,10 @@ void place_explicit(const Scene& sc, ParticleArrays& s, const PeriodicX& periodi
             const double dy = s.y[i] - s.y[j];
             const double dist = std::sqrt(dx * dx + dy * dy);
             if (dist < d * (1.0 - 1e-9))
-                throw InputError(fmt::format(
-                    "particles.initial: particles {} and {} overlap (centre distance {:.4g} d < 1 d)", i,
-                    j, dist / d));
+                throw InputError(
+                    fmt::format("particles.initial: particles {} and {} overlap (centre distance "
+                                "{:.4g} d < 1 d)",
+                                i, j, dist / d));
         }
 }
 
@@ -200,16 +207,18 @@ void place_from_prerun(const Scene& sc, const Prerun& pre, ParticleArrays& s, do
         bool placed = false;
         for (int attempt = 0; attempt < 1000 && !placed; ++attempt) {
             s.x[i] = length * (double(i) + rng.uniform()) / double(n);
-            const auto k = std::min(samples.size() - 1, std::size_t(rng.uniform() * double(samples.size())));
+            const auto k =
+                std::min(samples.size() - 1, std::size_t(rng.uniform() * double(samples.size())));
             s.y[i] = samples[k].y;
             s.u[i] = samples[k].u;
             s.v[i] = samples[k].v;
             placed = !overlaps(i);
         }
         if (!placed)
-            throw InputError(fmt::format("cannot place {} particles without overlap in L = {:.4g} m "
-                                         "(gave up at particle {}); lengthen the domain",
-                                         n, length, i));
+            throw InputError(
+                fmt::format("cannot place {} particles without overlap in L = {:.4g} m "
+                            "(gave up at particle {}); lengthen the domain",
+                            n, length, i));
     }
 }
 
@@ -284,7 +293,8 @@ RunOutcome simulate(const Scene& scene, RunFileWriter* writer, const RunControl&
                     break;
                 }
             }
-            if (control.progress && done % 500 == 0) control.progress(double(done) / double(plan.total));
+            if (control.progress && done % 500 == 0)
+                control.progress(double(done) / double(plan.total));
         }
     } catch (const std::exception& e) {
         if (writer) writer->set_failure(e.what());

@@ -34,7 +34,7 @@ struct Prerun {
 
 // One particle system advancing in time: the inner loop shared by the pre-run and the run.
 class Engine {
-public:
+  public:
     Engine(const Scene& scene, StreamDomain domain, std::size_t n, double length,
            bool all_pairs_broad_phase = false);
 
@@ -53,7 +53,7 @@ public:
     void step(std::uint64_t step_index, bool counting);
     double dt() const { return dt_; }
 
-private:
+  private:
     const Scene& scene_;
     Physics physics_;
     Derived derived_;
@@ -85,15 +85,16 @@ struct RunOutcome {
 };
 
 struct RunControl {
-    const std::atomic<bool>* interrupt = nullptr;      // set by a signal handler
-    std::function<void(double fraction)> progress;     // for the progress bar
-    bool all_pairs_broad_phase = false;                // the test oracle
+    const std::atomic<bool>* interrupt = nullptr;   // set by a signal handler
+    std::function<void(double fraction)> progress;  // for the progress bar
+    bool all_pairs_broad_phase = false;             // the test oracle
 };
 
 // Spec 1.6 steps 1-2: the pre-run and the particle count. Fills in N and L.
 Prerun run_prerun(const Scene& scene, const RunControl& control = {});
 // Resolves `auto` values (N, L) into an effective scene; runs the pre-run when needed.
-Scene resolve_scene(const Scene& scene, std::optional<Prerun>& prerun, const RunControl& control = {});
+Scene resolve_scene(const Scene& scene, std::optional<Prerun>& prerun,
+                    const RunControl& control = {});
 
 // The whole run; writes to `writer` when given. Throws on failure.
 RunOutcome simulate(const Scene& scene, RunFileWriter* writer, const RunControl& control = {});

@@ -10,9 +10,10 @@ struct ParticleArrays {
     std::vector<double> x, y, u, v;
     // The integrated state at the end of the step, before contacts.
     std::vector<double> x_end, y_end, u_end, v_end;
-    std::vector<std::uint64_t> draws;    // position in the particle's random stream
-    std::vector<std::uint8_t> resting;   // stopped on the bed, waiting for a relaunch
-    std::vector<std::int64_t> wraps;     // periodic crossings, for unwrapped hop lengths
+    std::vector<std::uint64_t> id;      // the particle's stream key (its number in the run)
+    std::vector<std::uint64_t> draws;   // position in the particle's random stream
+    std::vector<std::uint8_t> resting;  // stopped on the bed, waiting for a relaunch
+    std::vector<std::int64_t> wraps;    // periodic crossings, for unwrapped hop lengths
     // The bed patch under the particle (spec 1.3): grain centres at origin + k * spacing.
     std::vector<std::uint8_t> patch_active;
     std::vector<double> patch_origin;
@@ -23,6 +24,8 @@ struct ParticleArrays {
     void resize(std::size_t n) {
         for (auto* a : {&x, &y, &u, &v, &x_end, &y_end, &u_end, &v_end, &patch_origin})
             a->assign(n, 0.0);
+        id.resize(n);
+        for (std::size_t i = 0; i < n; ++i) id[i] = i;
         draws.assign(n, 0);
         resting.assign(n, 0);
         wraps.assign(n, 0);

@@ -167,7 +167,8 @@ Summary Statistics::summarize(const BlockSums& b) const {
     const double in_range = b.samples - b.overflow;
     const double per_length = length_ > 0 ? length_ : 1.0;
     for (std::size_t k = 0; k < bins_; ++k) {
-        if (in_range > 0) out.existence_pdf[k] = b.occupancy[k] / (in_range * scene_.stats.bin_width_d);
+        if (in_range > 0)
+            out.existence_pdf[k] = b.occupancy[k] / (in_range * scene_.stats.bin_width_d);
         if (b.occupancy[k] > 0) {
             out.u_mean[k] = b.sum_u[k] / b.occupancy[k];
             if (u_star_ > 0) out.u_over_ustar[k] = out.u_mean[k] / u_star_;
@@ -201,8 +202,10 @@ bool Statistics::end_block() {
     if (have_previous_) {
         double l1 = 0;
         for (std::size_t k = 0; k < bins_; ++k)
-            l1 += std::abs(now.existence_pdf[k] - previous_.existence_pdf[k]) * scene_.stats.bin_width_d;
-        const double du = std::abs(now.mean_u - previous_.mean_u) / std::max(std::abs(now.mean_u), 1e-12);
+            l1 += std::abs(now.existence_pdf[k] - previous_.existence_pdf[k]) *
+                  scene_.stats.bin_width_d;
+        const double du =
+            std::abs(now.mean_u - previous_.mean_u) / std::max(std::abs(now.mean_u), 1e-12);
         last_change_ = std::max(l1, now.mean_u != 0.0 ? du : 0.0);
         converged = int(block_summaries_.size()) >= scene_.run.min_blocks &&
                     last_change_ < scene_.run.convergence_tol;
@@ -237,7 +240,8 @@ std::vector<double> spread(const std::vector<Summary>& blocks, std::size_t bins,
 }  // namespace
 
 std::vector<double> Statistics::pdf_stderr() const {
-    return spread(block_summaries_, bins_, [](const Summary& b, std::size_t k) { return b.existence_pdf[k]; });
+    return spread(block_summaries_, bins_,
+                  [](const Summary& b, std::size_t k) { return b.existence_pdf[k]; });
 }
 std::vector<double> Statistics::u_over_ustar_stderr() const {
     return spread(block_summaries_, bins_, [](const Summary& b, std::size_t k) {

@@ -17,13 +17,13 @@ struct Hop {
 
 // Sums over one block of simulated time.
 struct BlockSums {
-    double duration = 0;                  // simulated seconds
-    std::vector<double> occupancy;        // particle-steps per height bin
-    std::vector<double> sum_u;            // sum of u per bin
+    double duration = 0;            // simulated seconds
+    std::vector<double> occupancy;  // particle-steps per height bin
+    std::vector<double> sum_u;      // sum of u per bin
     double samples = 0, sum_u_all = 0, overflow = 0;
-    double transport = 0;                 // sum over steps of sum_i u_i dt
-    std::vector<double> collisions;       // per bin of contact height
-    std::vector<double> momentum_up;      // vertical momentum passed upward, per bin
+    double transport = 0;             // sum over steps of sum_i u_i dt
+    std::vector<double> collisions;   // per bin of contact height
+    std::vector<double> momentum_up;  // vertical momentum passed upward, per bin
     std::uint64_t hops = 0, sequences = 0, sequence_hops = 0;
     double hop_height = 0, hop_length = 0, hop_duration = 0;  // sums
     std::uint64_t bed_impacts = 0, collisions_total = 0, stops = 0;
@@ -34,15 +34,15 @@ struct BlockSums {
 
 // What one block (or the cumulative run) says.
 struct Summary {
-    std::vector<double> existence_pdf;               // integrates to 1 over y/d
-    std::vector<std::optional<double>> u_over_ustar; // null where a bin is empty
-    std::vector<double> u_mean;                      // [m/s], NaN where empty
-    std::vector<double> collision_rate;              // [1/(s m)] per bin, per metre of bed
-    std::vector<double> momentum_flux;               // [N/m] per bin
-    double mean_u = 0;                               // [m/s]
+    std::vector<double> existence_pdf;                // integrates to 1 over y/d
+    std::vector<std::optional<double>> u_over_ustar;  // null where a bin is empty
+    std::vector<double> u_mean;                       // [m/s], NaN where empty
+    std::vector<double> collision_rate;               // [1/(s m)] per bin, per metre of bed
+    std::vector<double> momentum_flux;                // [N/m] per bin
+    double mean_u = 0;                                // [m/s]
     double mean_hop_height_d = 0, mean_hop_length_d = 0, mean_hop_duration_s = 0;
     double hops_per_sequence = 0;
-    double transport_rate = 0;                       // [m^2/s], group mode
+    double transport_rate = 0;  // [m^2/s], group mode
     double collisions_per_second = 0;
     double overflow_fraction = 0;
     double duration = 0;
@@ -50,7 +50,7 @@ struct Summary {
 };
 
 class Statistics {
-public:
+  public:
     Statistics(const Scene& scene, double mass, std::size_t n_particles, double domain_length);
 
     std::size_t bins() const { return bins_; }
@@ -74,7 +74,7 @@ public:
     std::vector<double> hops_per_sequence() const { return sequence_lengths_; }
     double last_change() const { return last_change_; }
 
-private:
+  private:
     int bin_of(double y) const;
 
     const Scene& scene_;

@@ -57,9 +57,12 @@ TEST(Integrator, Rk4IsFourthOrderOnTheDragOde) {
         double x = 0, y = 0.01, u = 0.0, v = 0.3;
         const double dt = 0.05 / steps;
         for (int n = 0; n < steps; ++n) {
-            if (kind == IntegratorKind::rk4) integrate_one<IntegratorKind::rk4>(accel, dt, x, y, u, v);
-            if (kind == IntegratorKind::heun) integrate_one<IntegratorKind::heun>(accel, dt, x, y, u, v);
-            if (kind == IntegratorKind::euler) integrate_one<IntegratorKind::euler>(accel, dt, x, y, u, v);
+            if (kind == IntegratorKind::rk4)
+                integrate_one<IntegratorKind::rk4>(accel, dt, x, y, u, v);
+            if (kind == IntegratorKind::heun)
+                integrate_one<IntegratorKind::heun>(accel, dt, x, y, u, v);
+            if (kind == IntegratorKind::euler)
+                integrate_one<IntegratorKind::euler>(accel, dt, x, y, u, v);
         }
         return std::array<double, 4>{x, y, u, v};
     };
@@ -68,9 +71,12 @@ TEST(Integrator, Rk4IsFourthOrderOnTheDragOde) {
         const auto e = end_state(kind, steps);
         return std::abs(e[2] - ref[2]) + std::abs(e[3] - ref[3]);
     };
-    const double order_rk4 = std::log2(error(IntegratorKind::rk4, 16) / error(IntegratorKind::rk4, 32));
-    const double order_heun = std::log2(error(IntegratorKind::heun, 64) / error(IntegratorKind::heun, 128));
-    const double order_euler = std::log2(error(IntegratorKind::euler, 64) / error(IntegratorKind::euler, 128));
+    const double order_rk4 =
+        std::log2(error(IntegratorKind::rk4, 16) / error(IntegratorKind::rk4, 32));
+    const double order_heun =
+        std::log2(error(IntegratorKind::heun, 64) / error(IntegratorKind::heun, 128));
+    const double order_euler =
+        std::log2(error(IntegratorKind::euler, 64) / error(IntegratorKind::euler, 128));
     EXPECT_NEAR(order_rk4, 4.0, 0.3);
     EXPECT_NEAR(order_heun, 2.0, 0.2);
     EXPECT_NEAR(order_euler, 1.0, 0.15);
@@ -137,8 +143,8 @@ TEST(BedRebound, GeometricAlphaSkewedToUpstreamFacesForShallowIncidence) {
     double mean = 0, positive = 0;
     for (double x : a) mean += x, positive += x > 0;
     mean /= double(a.size());
-    EXPECT_GT(mean, 0.2);                                // radians
-    EXPECT_GT(positive / double(a.size()), 0.85);        // mostly upstream faces
+    EXPECT_GT(mean, 0.2);                          // radians
+    EXPECT_GT(positive / double(a.size()), 0.85);  // mostly upstream faces
 }
 
 TEST(Stop, ThresholdIsTheSpeedThatClimbsTheProtrusion) {
