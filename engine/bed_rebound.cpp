@@ -1,6 +1,9 @@
 #include "engine/bed_rebound.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
+#include <stdexcept>
 
 namespace bedload {
 
@@ -12,6 +15,8 @@ BedParams::BedParams(const Scene& sc, double stop_speed_) {
     e = sc.bed.e;
     f = sc.bed.f;
     alpha_max = sc.bed.alpha_max_deg * 3.14159265358979323846 / 180.0;
+    for (double a : sc.bed.alpha_sequence_deg)
+        alpha_sequence.push_back(a * 3.14159265358979323846 / 180.0);
     contact_level = 0.5 * d;
     stop_speed = stop_speed_;
     stopping = sc.effects.stopping;
@@ -27,9 +32,9 @@ double BedPatch::grain_y(const BedParams& p, std::int64_t k) const {
 }
 
 BedContact find_bed_contact(const BedParams& p, const Segment& seg, double r_min,
-                            const BedPatch* patch, Stream& stream) {
+                            const BedPatch* patch, Stream& stream, std::uint64_t contact_index) {
     BedContact hit;
-    if (p.model == BedModel::uniform) {
+    if (p.model != BedModel::geometric) {
         // A flat virtual plane at the contact level, crossed downward.
         const Vec2 start = seg.position(r_min);
         const double dy = seg.b.y();
@@ -41,7 +46,10 @@ BedContact find_bed_contact(const BedParams& p, const Segment& seg, double r_min
         }
         hit.r = r;
         hit.position = seg.position(r);
-        hit.virtual_rebound_angle = stream.uniform(-p.alpha_max, p.alpha_max);
+        hit.virtual_rebound_angle =
+            p.model == BedModel::uniform
+                ? stream.uniform(-p.alpha_max, p.alpha_max)
+                : p.alpha_sequence[std::size_t(contact_index % p.alpha_sequence.size())];
         hit.normal =
             Vec2(-std::sin(hit.virtual_rebound_angle), std::cos(hit.virtual_rebound_angle));
         return hit;
@@ -53,14 +61,16 @@ BedContact find_bed_contact(const BedParams& p, const Segment& seg, double r_min
     const double lo = std::min(p0.x(), p1.x()) - p.d, hi = std::max(p0.x(), p1.x()) + p.d;
     const auto k_lo = std::int64_t(std::floor((lo - patch->origin) / p.spacing));
     const auto k_hi = std::int64_t(std::ceil((hi - patch->origin) / p.spacing));
+    if (!(k_hi - k_lo < 100000))
+        throw std::runtime_error(
+            fmt::format("a step spans {} bed grains: the integration diverged (stiff drag?); use "
+                        "numerics.integrator: exponential or a smaller numerics.dt",
+                        double(k_hi) - double(k_lo)));
     Vec2 best_centre = Vec2::Zero();
     for (std::int64_t k = k_lo; k <= k_hi; ++k) {
         const Vec2 centre(patch->origin + double(k) * p.spacing, patch->grain_y(p, k));
         const double r = first_touch(seg.a - centre, seg.b, p.d, r_min);
         if (r < 0.0 || (hit.r >= 0.0 && r >= hit.r)) continue;
-        // Physically approaching at the contact, not only along the chord.
-        const Vec2 n = (seg.position(r) - centre).normalized();
-        if (seg.velocity(r).dot(n) >= 0.0) continue;
         hit.r = r;
         best_centre = centre;
     }
@@ -68,6 +78,8 @@ BedContact find_bed_contact(const BedParams& p, const Segment& seg, double r_min
     hit.position = seg.position(hit.r);
     hit.normal = (hit.position - best_centre).normalized();
     hit.virtual_rebound_angle = virtual_rebound_angle(hit.normal);
+    // The chord runs into the grain but the interpolated velocity already leaves it.
+    hit.separating = seg.velocity(hit.r).dot(hit.normal) >= 0.0;
     return hit;
 }
 

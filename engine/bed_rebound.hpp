@@ -2,6 +2,7 @@
 // of inclination alpha, and the stop criterion that ends a saltation.
 #pragma once
 #include <cstdint>
+#include <vector>
 
 #include "engine/rng.hpp"
 #include "engine/scene.hpp"
@@ -11,13 +12,14 @@ namespace bedload {
 
 struct BedParams {
     BedModel model;
-    double d;              // grain diameter
-    double spacing;        // lambda d
-    double jitter;         // jitter_d d
-    double e, f;           // tangential and normal restitution
-    double alpha_max;      // [rad], model uniform
-    double contact_level;  // d/2: a centre at this height touches a crest
-    double stop_speed;     // v_stop
+    double d;                            // grain diameter
+    double spacing;                      // lambda d
+    double jitter;                       // jitter_d d
+    double e, f;                         // tangential and normal restitution
+    double alpha_max;                    // [rad], model uniform
+    std::vector<double> alpha_sequence;  // [rad], model sequence
+    double contact_level;                // d/2: a centre at this height touches a crest
+    double stop_speed;                   // v_stop
     bool stopping;
     std::uint64_t seed;
 
@@ -46,6 +48,7 @@ struct BedContact {
     double r = -1.0;  // step fraction of the contact, < 0 when none
     Vec2 position, normal;
     double virtual_rebound_angle = 0.0;
+    bool separating = false;  // no rebound: the path is only straightened here
 };
 
 // The patch of bed a particle meets (geometric model): grains of diameter d at
@@ -58,9 +61,10 @@ struct BedPatch {
 };
 
 // Earliest contact with the bed along `seg` from fraction r_min on. Geometric: the
-// first point at distance d from a grain centre. Uniform: the crossing of the
-// contact level, with alpha drawn from `stream`.
+// first point at distance d from a grain centre. Uniform and sequence: the crossing
+// of the contact level, with alpha drawn from `stream` or taken from the fixed
+// sequence at `contact_index` (for accuracy studies).
 BedContact find_bed_contact(const BedParams& p, const Segment& seg, double r_min,
-                            const BedPatch* patch, Stream& stream);
+                            const BedPatch* patch, Stream& stream, std::uint64_t contact_index);
 
 }  // namespace bedload

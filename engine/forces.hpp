@@ -8,38 +8,56 @@
 
 namespace bedload {
 
-struct ForceSet {
-    bool drag, gravity, lift;
+// The acceleration in the linear form the exponential integrator needs:
+//   a = -k u + F,  F = k U_fluid + a_other  (per component).
+struct LinearForm {
+    double k;       // drag relaxation rate k(|w|) [1/s], 0 without drag
+    double fx, fy;  // forcing [m/s^2]
 };
 
-template <bool Drag, bool Gravity, bool Lift>
+template <bool Drag, bool Gravity, bool Lift, bool Turbulence>
 struct Acceleration {
-    static constexpr ForceSet forces{Drag, Gravity, Lift};
     const Physics& p;
 
-    // a(y, u, v) for a particle at height y with velocity (u, v); V = 0.
-    inline void operator()(double y, double u, double v, double& ax, double& ay) const {
-        ax = 0.0;
-        ay = 0.0;
+    // The fluid velocity the particle sees: the log law plus, with turbulence, the
+    // particle's own random-walk fluctuation (fu, fv); V = 0 otherwise.
+    inline void fluid(double y, double fu, double fv, double& ux, double& uy) const {
+        ux = p.flow.velocity(y);
+        uy = 0.0;
+        if constexpr (Turbulence) {
+            ux += fu;
+            uy += fv;
+        }
+    }
+
+    inline LinearForm linear(double y, double u, double v, double fu, double fv) const {
+        LinearForm out{0.0, 0.0, 0.0};
         if constexpr (Drag) {
-            // Drag with C_D = C_D_inf + 24/Re: k = 3 (C_D_inf |w| + 24 nu/d) / (4 (s+C_M) d),
-            // finite at |w| = 0.
-            const double wx = p.flow.velocity(y) - u, wy = -v;
-            const double w = std::sqrt(wx * wx + wy * wy);
-            const double k = p.drag_quadratic * w + p.drag_linear;
-            ax += k * wx;
-            ay += k * wy;
+            // C_D = C_D_inf + 24/Re gives k = 3 (C_D_inf |w| + 24 nu/d) / (4 (s+C_M) d): finite at
+            // w = 0.
+            double ux, uy;
+            fluid(y, fu, fv, ux, uy);
+            const double wx = ux - u, wy = uy - v;
+            out.k = p.drag_quadratic * std::sqrt(wx * wx + wy * wy) + p.drag_linear;
+            out.fx = out.k * ux;
+            out.fy = out.k * uy;
         }
         if constexpr (Lift) {
             // Shear lift (Wiberg & Smith 1985): F_L = 1/2 rho C_L A2 d^2 (u_top^2 - u_bottom^2).
             const double top = p.flow.velocity(y + 0.5 * p.d) - u;
             const double bottom = p.flow.velocity(y - 0.5 * p.d) - u;
-            ay += p.lift_factor * (top * top - bottom * bottom);
+            out.fy += p.lift_factor * (top * top - bottom * bottom);
         }
-        if constexpr (Gravity) {
-            // Gravity and buoyancy: -(s - 1) g / (s + C_M).
-            ay -= p.reduced_gravity;
-        }
+        if constexpr (Gravity) out.fy -= p.reduced_gravity;  // gravity and buoyancy
+        return out;
+    }
+
+    // a(y, u, v) for a particle at height y with velocity (u, v).
+    inline void operator()(double y, double u, double v, double fu, double fv, double& ax,
+                           double& ay) const {
+        const LinearForm f = linear(y, u, v, fu, fv);
+        ax = f.fx - f.k * u;
+        ay = f.fy - f.k * v;
     }
 };
 

@@ -30,7 +30,15 @@ std::string to_string(Mode m) {
     return m == Mode::single ? "single" : "group";
 }
 std::string to_string(BedModel m) {
-    return m == BedModel::geometric ? "geometric" : "uniform";
+    switch (m) {
+        case BedModel::geometric:
+            return "geometric";
+        case BedModel::uniform:
+            return "uniform";
+        case BedModel::sequence:
+            return "sequence";
+    }
+    return "?";
 }
 std::string to_string(IntegratorKind k) {
     switch (k) {
@@ -40,11 +48,23 @@ std::string to_string(IntegratorKind k) {
             return "heun";
         case IntegratorKind::rk4:
             return "rk4";
+        case IntegratorKind::rk45:
+            return "rk45";
+        case IntegratorKind::exponential:
+            return "exponential";
     }
     return "?";
 }
 std::string to_string(CollisionTiming c) {
-    return c == CollisionTiming::paper ? "paper" : "ordered";
+    switch (c) {
+        case CollisionTiming::paper:
+            return "paper";
+        case CollisionTiming::ordered:
+            return "ordered";
+        case CollisionTiming::dense:
+            return "dense";
+    }
+    return "?";
 }
 std::string to_string(ColorBy c) {
     return c == ColorBy::speed ? "speed" : "id";
@@ -224,6 +244,15 @@ class Section {
         fail(fmt::format("{}: unknown {} '{}' for '{}'; allowed: {} (did you mean '{}'?)",
                          where(key), key, value, key_path(key), allowed, closest(value, names)));
     }
+    std::vector<double> number_list(const std::string& key, const Range& range) {
+        std::vector<double> out;
+        if (!present(key)) return out;
+        const YAML::Node n = get(key);
+        if (!n.IsSequence())
+            fail(fmt::format("{}: '{}' must be a list of numbers", where(key), key_path(key)));
+        for (const auto& item : n) out.push_back(checked_number(key, item, range));
+        return out;
+    }
     std::vector<long long> integer_list(const std::string& key, long long lo, long long hi) {
         std::vector<long long> out;
         if (!present(key)) return out;
@@ -354,8 +383,10 @@ void check_combinations(const Scene& s, const std::string& origin) {
         reject("effect 'stopping' needs 'bed_rebound' (the stop test follows a bed contact)");
     if (e.lift && !e.drag)
         reject("effect 'lift' needs 'drag' (both act through the relative flow)");
-    if (e.turbulence)
-        reject("effect 'turbulence' is not available in this version; remove it from 'effects'");
+    if (e.turbulence && !e.drag)
+        reject("effect 'turbulence' needs 'drag' (the fluctuations act through the drag)");
+    if (s.bed.model == BedModel::sequence && s.bed.alpha_sequence_deg.empty())
+        reject("bed.model: sequence needs a non-empty 'bed.alpha_sequence_deg'");
     if (s.mode == Mode::single) {
         if (e.particle_collisions)
             reject(
@@ -446,9 +477,10 @@ Scene parse(const YAML::Node& root, const Context& ctx) {
     }
     {
         Section f = top.child("bed");
-        s.bed.model = f.choice<BedModel>(
-            "model", s.bed.model,
-            {{"geometric", BedModel::geometric}, {"uniform", BedModel::uniform}});
+        s.bed.model = f.choice<BedModel>("model", s.bed.model,
+                                         {{"geometric", BedModel::geometric},
+                                          {"uniform", BedModel::uniform},
+                                          {"sequence", BedModel::sequence}});
         s.bed.spacing_d = f.number("spacing_d", s.bed.spacing_d, {0.0, 2.0, true, false});
         s.bed.jitter_d = f.number("jitter_d", s.bed.jitter_d, closed(0.0, 0.5));
         s.bed.e = f.number("e", s.bed.e, closed(0, 1));
@@ -457,6 +489,7 @@ Scene parse(const YAML::Node& root, const Context& ctx) {
             f.number("stop_protrusion_d", s.bed.stop_protrusion_d, closed(0, 1));
         s.bed.alpha_max_deg =
             f.number("alpha_max_deg", s.bed.alpha_max_deg, {0.0, 90.0, false, true});
+        s.bed.alpha_sequence_deg = f.number_list("alpha_sequence_deg", {-90.0, 90.0, true, true});
         f.finish();
     }
     {
@@ -500,16 +533,23 @@ Scene parse(const YAML::Node& root, const Context& ctx) {
     s.effects = read_effects(top);
     {
         Section f = top.child("numerics");
-        s.numerics.integrator = f.choice<IntegratorKind>("integrator", s.numerics.integrator,
-                                                         {{"euler", IntegratorKind::euler},
-                                                          {"heun", IntegratorKind::heun},
-                                                          {"rk4", IntegratorKind::rk4}});
+        s.numerics.integrator =
+            f.choice<IntegratorKind>("integrator", s.numerics.integrator,
+                                     {{"euler", IntegratorKind::euler},
+                                      {"heun", IntegratorKind::heun},
+                                      {"rk4", IntegratorKind::rk4},
+                                      {"rk45", IntegratorKind::rk45},
+                                      {"exponential", IntegratorKind::exponential}});
         s.numerics.dt = f.number("dt", s.numerics.dt, {0.0, 1.0, true, false});
-        s.numerics.collision_timing = f.choice<CollisionTiming>(
-            "collision_timing", s.numerics.collision_timing,
-            {{"paper", CollisionTiming::paper}, {"ordered", CollisionTiming::ordered}});
+        s.numerics.collision_timing =
+            f.choice<CollisionTiming>("collision_timing", s.numerics.collision_timing,
+                                      {{"paper", CollisionTiming::paper},
+                                       {"ordered", CollisionTiming::ordered},
+                                       {"dense", CollisionTiming::dense}});
         s.numerics.max_contacts_per_particle = int(f.integer(
             "max_contacts_per_particle", s.numerics.max_contacts_per_particle, 1, 1'000'000));
+        s.numerics.rtol = f.number("rtol", s.numerics.rtol, {0.0, 1.0, true, false});
+        s.numerics.atol = f.number("atol", s.numerics.atol, positive());
         f.finish();
     }
     {
@@ -550,6 +590,13 @@ Scene parse(const YAML::Node& root, const Context& ctx) {
     {
         Section f = top.child("lift");
         s.lift.coefficient = f.number("coefficient", s.lift.coefficient, closed(0, 10));
+        f.finish();
+    }
+    {
+        Section f = top.child("turbulence");
+        s.turbulence.intensity_u = f.number("intensity_u", s.turbulence.intensity_u, closed(0, 10));
+        s.turbulence.intensity_v = f.number("intensity_v", s.turbulence.intensity_v, closed(0, 10));
+        s.turbulence.timescale = f.number("timescale", s.turbulence.timescale, positive());
         f.finish();
     }
     {
@@ -706,6 +753,9 @@ std::string emit_scene(const Scene& s) {
     out << YAML::Key << "f" << YAML::Value << num(s.bed.f);
     out << YAML::Key << "stop_protrusion_d" << YAML::Value << num(s.bed.stop_protrusion_d);
     out << YAML::Key << "alpha_max_deg" << YAML::Value << num(s.bed.alpha_max_deg);
+    out << YAML::Key << "alpha_sequence_deg" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (double a : s.bed.alpha_sequence_deg) out << num(a);
+    out << YAML::EndSeq;
     out << YAML::EndMap;
 
     out << YAML::Key << "particles" << YAML::Value << YAML::BeginMap;
@@ -745,6 +795,8 @@ std::string emit_scene(const Scene& s) {
     out << YAML::Key << "collision_timing" << YAML::Value << to_string(s.numerics.collision_timing);
     out << YAML::Key << "max_contacts_per_particle" << YAML::Value
         << s.numerics.max_contacts_per_particle;
+    out << YAML::Key << "rtol" << YAML::Value << num(s.numerics.rtol);
+    out << YAML::Key << "atol" << YAML::Value << num(s.numerics.atol);
     out << YAML::EndMap;
 
     out << YAML::Key << "run" << YAML::Value << YAML::BeginMap;
@@ -777,6 +829,12 @@ std::string emit_scene(const Scene& s) {
 
     out << YAML::Key << "lift" << YAML::Value << YAML::BeginMap;
     out << YAML::Key << "coefficient" << YAML::Value << num(s.lift.coefficient);
+    out << YAML::EndMap;
+
+    out << YAML::Key << "turbulence" << YAML::Value << YAML::BeginMap;
+    out << YAML::Key << "intensity_u" << YAML::Value << num(s.turbulence.intensity_u);
+    out << YAML::Key << "intensity_v" << YAML::Value << num(s.turbulence.intensity_v);
+    out << YAML::Key << "timescale" << YAML::Value << num(s.turbulence.timescale);
     out << YAML::EndMap;
 
     out << YAML::Key << "render" << YAML::Value << YAML::BeginMap;

@@ -15,9 +15,9 @@ struct InputError : std::runtime_error {
 };
 
 enum class Mode { single, group };
-enum class BedModel { geometric, uniform };
-enum class IntegratorKind { euler, heun, rk4 };
-enum class CollisionTiming { paper, ordered };
+enum class BedModel { geometric, uniform, sequence };
+enum class IntegratorKind { euler, heun, rk4, rk45, exponential };
+enum class CollisionTiming { paper, ordered, dense };
 enum class ColorBy { speed, id };
 
 // Each physical effect is one flag; the kernels are specialised on them.
@@ -73,12 +73,13 @@ struct Scene {
 
     struct Bed {
         BedModel model = BedModel::geometric;
-        double spacing_d = 1.0;          // grain spacing lambda (in d)
-        double jitter_d = 0.0;           // vertical grain jitter (in d), below the crest
-        double e = 0.75;                 // tangential restitution (eq. 4)
-        double f = 0.65;                 // normal restitution (eq. 4)
-        double stop_protrusion_d = 0.1;  // stop threshold protrusion (in d)
-        double alpha_max_deg = 30.0;     // for model: uniform
+        double spacing_d = 1.0;                  // grain spacing lambda (in d)
+        double jitter_d = 0.0;                   // vertical grain jitter (in d), below the crest
+        double e = 0.75;                         // tangential restitution (eq. 4)
+        double f = 0.65;                         // normal restitution (eq. 4)
+        double stop_protrusion_d = 0.1;          // stop threshold protrusion (in d)
+        double alpha_max_deg = 30.0;             // for model: uniform
+        std::vector<double> alpha_sequence_deg;  // for model: sequence (cycled)
         bool operator==(const Bed&) const = default;
     } bed;
 
@@ -107,6 +108,8 @@ struct Scene {
         double dt = 0.002;
         CollisionTiming collision_timing = CollisionTiming::paper;
         int max_contacts_per_particle = 64;  // ordered mode: bound of the work per step
+        double rtol = 1.0e-8;                // rk45: relative error per substep
+        double atol = 1.0e-10;               // rk45: absolute error per substep [m, m/s]
         bool operator==(const Numerics&) const = default;
     } numerics;
 
@@ -143,6 +146,13 @@ struct Scene {
         double coefficient = 0.2;  // C_L of Wiberg & Smith (1985)
         bool operator==(const Lift&) const = default;
     } lift;
+
+    struct Turbulence {
+        double intensity_u = 2.3;   // sigma_u / u* near the bed (Nezu & Nakagawa 1993)
+        double intensity_v = 1.27;  // sigma_v / u*
+        double timescale = 0.04;    // Lagrangian integral time [s]
+        bool operator==(const Turbulence&) const = default;
+    } turbulence;
 
     struct Render {
         int frames = 16;

@@ -107,7 +107,7 @@ void ContactScheduler::schedule_bed(ParticleArrays& s, std::uint32_t i) {
         ++s.patch_count[i];
     }
     const BedPatch patch{s.patch_origin[i], s.id[i], s.patch_count[i]};
-    const BedContact hit = find_bed_contact(bed_, sg, sg.r0, &patch, rng);
+    const BedContact hit = find_bed_contact(bed_, sg, sg.r0, &patch, rng, s.patch_count[i]);
     if (hit.r < 0.0) return;
     Candidate c{hit.r, 0, i, i, version_[i], version_[i], hit};
     heap_.push_back(c);
@@ -152,9 +152,17 @@ void ContactScheduler::apply_bed(ParticleArrays& s, const Candidate& c,
     const std::uint32_t i = c.i;
     Segment& sg = seg_[i];
     const Vec2 v_in = sg.velocity(c.r);
+    if (c.bed.separating) {
+        // Continue straight at the interpolated velocity, which leaves the grain.
+        sg = Segment::straight(c.bed.position, v_in, c.r, dt_);
+        ++version_[i];
+        grow_hull(i);
+        return;
+    }
     Vec2 v_out = rebound_velocity(v_in, c.bed.virtual_rebound_angle, bed_.e, bed_.f);
     const double t = t0_ + c.r * dt_;
     ++counters_.bed_impacts;
+    if (bed_.model == BedModel::sequence) ++s.patch_count[i];  // next angle of the sequence
     Event ev{t, EventKind::bed_impact, std::int32_t(i), -1, c.bed.position.x(), c.bed.position.y()};
     ev.alpha = c.bed.virtual_rebound_angle;
     ev.u_out = v_out.x();

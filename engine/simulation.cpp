@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "engine/run_file.hpp"
+#include "engine/turbulence.hpp"
 
 namespace bedload {
 
@@ -42,9 +43,10 @@ Engine::Engine(const Scene& scene, StreamDomain domain, std::size_t n, double le
       physics_(scene),
       derived_(derive(scene)),
       periodic_{scene.mode == Mode::group && scene.effects.periodic_x, length},
-      advance_(select_advance(scene.numerics.integrator, scene.effects)),
+      dynamics_(select_dynamics(scene)),
       scheduler_(scene, physics_, derived_, domain, all_pairs_broad_phase),
       stats_(scene, physics_.mass, n, length),
+      domain_(domain),
       dt_(scene.numerics.dt) {
     state_.resize(n);
     scheduler_.set_periodic(periodic_);
@@ -57,8 +59,10 @@ void Engine::step(std::uint64_t step_index, bool counting) {
     scheduler_.begin_step(state_, t, events_);
 
     auto t0 = Clock::now();
-    advance_(physics_, state_, dt_);  // flow, forces, integrator
+    if (scene_.effects.turbulence) update_turbulence(scene_, state_, dt_, domain_);  // flow
+    dynamics_.advance(physics_, dynamics_.rk45, state_, dt_);  // forces, integrator
     times_.forces_integration += seconds_since(t0);
+    check_integration(t);
 
     scheduler_.resolve(state_, t, dt_, events_);  // bed rebound and collisions
 
@@ -75,14 +79,31 @@ void Engine::step(std::uint64_t step_index, bool counting) {
     }
     stats_.sample(state_, dt_, counting);
     times_.statistics += seconds_since(t0);
-    if (nan_count_ > 0) {
-        const double ratio = dt_ / derived_.relaxation_time;
-        throw std::runtime_error(
-            fmt::format("non-finite particle state at t = {:.6g} s: the integration diverged "
-                        "(dt/tau_p = {:.3g}); "
-                        "reduce numerics.dt below tau_p = {:.3g} s",
-                        t + dt_, ratio, derived_.relaxation_time));
+    if (nan_count_ > 0) diverged(t + dt_);
+}
+
+void Engine::check_integration(double t) {
+    // A diverging explicit step (stiff drag) is caught before the contact stages see it.
+    const double limit = 1e3;  // [m/s], far above any bed-load speed
+    const std::size_t n = state_.size();
+    for (std::size_t i = 0; i < n; ++i) {
+        const double u = state_.u_end[i], v = state_.v_end[i];
+        const double dx = state_.x_end[i] - state_.x[i], dy = state_.y_end[i] - state_.y[i];
+        if (!(std::abs(u) < limit && std::abs(v) < limit && std::abs(dx) < limit * dt_ &&
+              std::abs(dy) < limit * dt_)) {
+            ++nan_count_;
+            diverged(t + dt_);
+        }
     }
+}
+
+void Engine::diverged(double t) const {
+    const double ratio = dt_ / derived_.relaxation_time;
+    throw std::runtime_error(fmt::format(
+        "the integration diverged at t = {:.6g} s (dt/tau_p = {:.3g}, stiff drag); use "
+        "numerics.integrator: exponential (stiff-safe) or rk45, or reduce numerics.dt below "
+        "{:.3g} s",
+        t, ratio, 2.0 * derived_.relaxation_time));
 }
 
 Prerun run_prerun(const Scene& scene, const RunControl& control) {

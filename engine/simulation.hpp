@@ -44,6 +44,7 @@ class Engine {
     const ContactScheduler& contacts() const { return scheduler_; }
     const PeriodicX& periodic() const { return periodic_; }
     const Physics& physics() const { return physics_; }
+    const Dynamics& dynamics() const { return dynamics_; }
     const Derived& derived() const { return derived_; }
     const std::vector<Event>& step_events() const { return events_; }
     StageTimes& times() { return times_; }
@@ -54,16 +55,20 @@ class Engine {
     double dt() const { return dt_; }
 
   private:
+    void check_integration(double t);
+    [[noreturn]] void diverged(double t) const;
+
     const Scene& scene_;
     Physics physics_;
     Derived derived_;
     PeriodicX periodic_;
-    AdvanceFn advance_;
+    Dynamics dynamics_;
     ContactScheduler scheduler_;
     Statistics stats_;
     ParticleArrays state_;
     std::vector<Event> events_;
     StageTimes times_;
+    StreamDomain domain_;
     double dt_;
     std::uint64_t nan_count_ = 0;
 };

@@ -18,11 +18,16 @@ struct ParticleArrays {
     std::vector<std::uint8_t> patch_active;
     std::vector<double> patch_origin;
     std::vector<std::uint64_t> patch_count;
+    // Turbulence: the fluid velocity fluctuation each particle sees.
+    std::vector<double> fluct_u, fluct_v;
+    // rk45: each particle's last accepted substep [s], carried to the next step.
+    std::vector<double> substep;
 
     std::size_t size() const { return x.size(); }
 
     void resize(std::size_t n) {
-        for (auto* a : {&x, &y, &u, &v, &x_end, &y_end, &u_end, &v_end, &patch_origin})
+        for (auto* a : {&x, &y, &u, &v, &x_end, &y_end, &u_end, &v_end, &patch_origin, &fluct_u,
+                        &fluct_v, &substep})
             a->assign(n, 0.0);
         id.resize(n);
         for (std::size_t i = 0; i < n; ++i) id[i] = i;

@@ -23,9 +23,9 @@ TEST(Drag, FiniteAtZeroRelativeVelocity) {
     Scene s = table1();
     s.flow.u_star = 0.0;
     const Physics p(s);
-    const Acceleration<true, false, false> accel{p};
+    const Acceleration<true, false, false, false> accel{p};
     double ax = 1, ay = 1;
-    accel(0.01, 0.0, 0.0, ax, ay);
+    accel(0.01, 0.0, 0.0, 0.0, 0.0, ax, ay);
     EXPECT_EQ(ax, 0.0);
     EXPECT_EQ(ay, 0.0);
     // Re -> 0: the coefficient tends to the Stokes value 18 nu / ((s + C_M) d^2), not infinity.
@@ -42,27 +42,28 @@ TEST(Drag, SettlingSpeedMatchesRootOfDragBalance) {
     const double k = p.drag_quadratic * d.settling_speed + p.drag_linear;
     EXPECT_NEAR(k * d.settling_speed, p.reduced_gravity, 1e-12 * p.reduced_gravity);
     // Integrate a fall in still water for 50 relaxation times.
-    const Acceleration<true, true, false> accel{p};
+    const Acceleration<true, true, false, false> accel{p};
     double x = 0, y = 0, u = 0, v = 0;
     const double dt = d.relaxation_time / 50;
-    for (int n = 0; n < 2500; ++n) integrate_one<IntegratorKind::rk4>(accel, dt, x, y, u, v);
+    for (int n = 0; n < 2500; ++n)
+        integrate_one<IntegratorKind::rk4>(accel, 0.0, 0.0, dt, x, y, u, v);
     EXPECT_NEAR(-v, d.settling_speed, 1e-6 * d.settling_speed);
 }
 
 TEST(Integrator, Rk4IsFourthOrderOnTheDragOde) {
     Scene s = table1();
     const Physics p(s);
-    const Acceleration<true, true, false> accel{p};
+    const Acceleration<true, true, false, false> accel{p};
     auto end_state = [&](IntegratorKind kind, int steps) {
         double x = 0, y = 0.01, u = 0.0, v = 0.3;
         const double dt = 0.05 / steps;
         for (int n = 0; n < steps; ++n) {
             if (kind == IntegratorKind::rk4)
-                integrate_one<IntegratorKind::rk4>(accel, dt, x, y, u, v);
+                integrate_one<IntegratorKind::rk4>(accel, 0.0, 0.0, dt, x, y, u, v);
             if (kind == IntegratorKind::heun)
-                integrate_one<IntegratorKind::heun>(accel, dt, x, y, u, v);
+                integrate_one<IntegratorKind::heun>(accel, 0.0, 0.0, dt, x, y, u, v);
             if (kind == IntegratorKind::euler)
-                integrate_one<IntegratorKind::euler>(accel, dt, x, y, u, v);
+                integrate_one<IntegratorKind::euler>(accel, 0.0, 0.0, dt, x, y, u, v);
         }
         return std::array<double, 4>{x, y, u, v};
     };
@@ -120,7 +121,7 @@ std::vector<double> alphas(double theta_deg, int n) {
         const double dt = 2.0 * d;  // long enough to reach the grains
         Segment seg = Segment::straight(start, vel, 0.0, dt);
         const BedPatch patch{start.x() - rng.uniform() * bed.spacing, 0, std::uint64_t(k)};
-        const BedContact hit = find_bed_contact(bed, seg, 0.0, &patch, rng);
+        const BedContact hit = find_bed_contact(bed, seg, 0.0, &patch, rng, 0);
         if (hit.r >= 0) out.push_back(hit.virtual_rebound_angle);
     }
     return out;
