@@ -36,14 +36,8 @@ BedContact find_bed_contact(const BedParams& p, const Segment& seg, double r_min
     BedContact hit;
     if (p.model != BedModel::geometric) {
         // A flat virtual plane at the contact level, crossed downward.
-        const Vec2 start = seg.position(r_min);
-        const double dy = seg.b.y();
-        if (dy >= 0.0) return hit;
-        double r = r_min;
-        if (start.y() > p.contact_level) {
-            r = r_min + (p.contact_level - start.y()) / dy;
-            if (r > 1.0) return hit;
-        }
+        const double r = first_descent_to(seg, p.contact_level, r_min);
+        if (r < 0.0) return hit;
         hit.r = r;
         hit.position = seg.position(r);
         hit.virtual_rebound_angle =
@@ -52,13 +46,14 @@ BedContact find_bed_contact(const BedParams& p, const Segment& seg, double r_min
                 : p.alpha_sequence[std::size_t(contact_index % p.alpha_sequence.size())];
         hit.normal =
             Vec2(-std::sin(hit.virtual_rebound_angle), std::cos(hit.virtual_rebound_angle));
+        hit.separating = seg.velocity(r).y() >= 0.0;
         return hit;
     }
     if (!patch) return hit;
-    // Grains near the chord: the circles of radius d about their centres.
-    const Vec2 p0 = seg.position(r_min), p1 = seg.position(1.0);
-    if (std::min(p0.y(), p1.y()) > p.contact_level) return hit;
-    const double lo = std::min(p0.x(), p1.x()) - p.d, hi = std::max(p0.x(), p1.x()) + p.d;
+    // Grains near the path: the circles of radius d about their centres.
+    const Extent box = extent(seg, r_min);
+    if (box.y_lo > p.contact_level) return hit;
+    const double lo = box.x_lo - p.d, hi = box.x_hi + p.d;
     const auto k_lo = std::int64_t(std::floor((lo - patch->origin) / p.spacing));
     const auto k_hi = std::int64_t(std::ceil((hi - patch->origin) / p.spacing));
     if (!(k_hi - k_lo < 100000))
@@ -69,7 +64,7 @@ BedContact find_bed_contact(const BedParams& p, const Segment& seg, double r_min
     Vec2 best_centre = Vec2::Zero();
     for (std::int64_t k = k_lo; k <= k_hi; ++k) {
         const Vec2 centre(patch->origin + double(k) * p.spacing, patch->grain_y(p, k));
-        const double r = first_touch(seg.a - centre, seg.b, p.d, r_min);
+        const double r = first_touch(seg, centre, p.d, r_min);
         if (r < 0.0 || (hit.r >= 0.0 && r >= hit.r)) continue;
         hit.r = r;
         best_centre = centre;
@@ -78,7 +73,7 @@ BedContact find_bed_contact(const BedParams& p, const Segment& seg, double r_min
     hit.position = seg.position(hit.r);
     hit.normal = (hit.position - best_centre).normalized();
     hit.virtual_rebound_angle = virtual_rebound_angle(hit.normal);
-    // The chord runs into the grain but the interpolated velocity already leaves it.
+    // The path runs into the grain but the interpolated velocity already leaves it.
     hit.separating = seg.velocity(hit.r).dot(hit.normal) >= 0.0;
     return hit;
 }

@@ -31,7 +31,8 @@ ContactScheduler::ContactScheduler(const Scene& scene, const Physics& physics,
       broad_(all_pairs_broad_phase),
       bed_on_(scene.effects.bed_rebound),
       pairs_on_(scene.effects.particle_collisions),
-      paper_mode_(scene.numerics.collision_timing == CollisionTiming::paper) {}
+      paper_mode_(scene.numerics.collision_timing == CollisionTiming::paper),
+      dense_mode_(scene.numerics.collision_timing == CollisionTiming::dense) {}
 
 void ContactScheduler::begin_step(ParticleArrays& s, double t, std::vector<Event>& events) {
     const std::size_t n = s.size();
@@ -84,24 +85,21 @@ void ContactScheduler::begin_step(ParticleArrays& s, double t, std::vector<Event
 }
 
 void ContactScheduler::grow_hull(std::uint32_t i) {
-    const Segment& sg = seg_[i];
-    const double x_a = sg.position(sg.r0).x(), x_b = sg.position(1.0).x();
-    hull_lo_[i] = std::min({hull_lo_[i], x_a, x_b});
-    hull_hi_[i] = std::max({hull_hi_[i], x_a, x_b});
+    const Extent box = extent(seg_[i], seg_[i].r0);
+    hull_lo_[i] = std::min(hull_lo_[i], box.x_lo);
+    hull_hi_[i] = std::max(hull_hi_[i], box.x_hi);
 }
 
 void ContactScheduler::schedule_bed(ParticleArrays& s, std::uint32_t i) {
     if (!bed_on_ || s.resting[i]) return;
     const Segment& sg = seg_[i];
     const double level = bed_.contact_level;
-    const Vec2 start = sg.position(sg.r0), end = sg.position(1.0);
-    if (std::min(start.y(), end.y()) > level) return;
+    if (extent(sg, sg.r0).y_lo > level) return;
     Stream rng = stream(s, i);
     if (bed_.model == BedModel::geometric && !s.patch_active[i]) {
         // The centre descends through the contact level: a fresh patch of bed (spec 1.3).
-        double x_cross = start.x();
-        if (start.y() > level)
-            x_cross += (end.x() - start.x()) * (start.y() - level) / (start.y() - end.y());
+        const double r_cross = first_descent_to(sg, level, sg.r0);
+        const double x_cross = sg.position(r_cross >= 0.0 ? r_cross : sg.r0).x();
         s.patch_active[i] = 1;
         s.patch_origin[i] = x_cross - rng.uniform() * bed_.spacing;
         ++s.patch_count[i];
@@ -114,22 +112,21 @@ void ContactScheduler::schedule_bed(ParticleArrays& s, std::uint32_t i) {
     std::push_heap(heap_.begin(), heap_.end(), std::greater<Candidate>());
 }
 
-void ContactScheduler::schedule_pair(std::uint32_t i, std::uint32_t j) {
+void ContactScheduler::schedule_pair(const ParticleArrays& s, std::uint32_t i, std::uint32_t j) {
     const Segment& si = seg_[i];
     const Segment& sj = seg_[j];
-    const double shift = periodic_.image_shift(si.a.x(), sj.a.x());
-    const Vec2 q = si.a - sj.a - Vec2(shift, 0.0);
-    const Vec2 w = si.b - sj.b;
+    const Vec2 shift(periodic_.image_shift(s.x[i], s.x[j]), 0.0);
     if (paper_mode_) {
         // Eq. 5 at the end of the step, and at most one collision per pair per step.
-        if ((q + w).squaredNorm() >= physics_.d * physics_.d) return;
+        if ((si.position(1.0) - sj.position(1.0) - shift).squaredNorm() >= physics_.d * physics_.d)
+            return;
         if (std::binary_search(paper_done_.begin(), paper_done_.end(), pair_key(i, j))) return;
     }
-    const double r = first_touch(q, w, physics_.d, std::max(si.r0, sj.r0));
+    const double r = first_touch(si, sj, shift, physics_.d, std::max(si.r0, sj.r0));
     if (r < 0.0) return;
-    // Paper mode skips a pair whose interpolated velocities already separate; ordered mode
-    // keeps it so that apply_pair can straighten both paths there (no overlap is left).
-    const Vec2 normal = (q + w * r).normalized();
+    // Paper mode skips a pair whose interpolated velocities already separate; the other
+    // modes keep it so that apply_pair can restart both paths there (no overlap is left).
+    const Vec2 normal = (si.position(r) - sj.position(r) - shift).normalized();
     if (paper_mode_ && !approaching(si.velocity(r), sj.velocity(r), normal)) return;
     Candidate c{r, 1, std::min(i, j), std::max(i, j), 0, 0, {}};
     c.version_i = version_[c.i];
@@ -143,8 +140,22 @@ void ContactScheduler::schedule_particle(ParticleArrays& s, std::uint32_t i) {
     if (!pairs_on_ || s.resting[i]) return;
     const double reach = physics_.d + max_excursion_;
     broad_.for_each_in(hull_lo_[i] - reach, hull_hi_[i] + reach, [&](std::uint32_t j) {
-        if (j != i && !s.resting[j]) schedule_pair(i, j);
+        if (j != i && !s.resting[j]) schedule_pair(s, i, j);
     });
+}
+
+Segment ContactScheduler::restart(const ParticleArrays& s, std::uint32_t i, double r, const Vec2& p,
+                                  const Vec2& vel) {
+    if (!dense_mode_) return Segment::straight(p, vel, r, dt_);
+    // Dense timing: the motion after a contact is integrated, not straight.
+    const double rest = (1.0 - r) * dt_;
+    if (rest <= 0.0) return Segment::straight(p, vel, r, dt_);
+    double x = p.x(), y = p.y(), u = vel.x(), v = vel.y();
+    dynamics_->step_one(physics_, dynamics_->rk45, s, i, rest, x, y, u, v);
+    Vec2 a0, a1;
+    dynamics_->acceleration(physics_, s, i, p.y(), vel.x(), vel.y(), a0.x(), a0.y());
+    dynamics_->acceleration(physics_, s, i, y, u, v, a1.x(), a1.y());
+    return Segment::hermite(r, p, vel, a0, Vec2(x, y), Vec2(u, v), a1, dt_);
 }
 
 void ContactScheduler::apply_bed(ParticleArrays& s, const Candidate& c,
@@ -153,8 +164,8 @@ void ContactScheduler::apply_bed(ParticleArrays& s, const Candidate& c,
     Segment& sg = seg_[i];
     const Vec2 v_in = sg.velocity(c.r);
     if (c.bed.separating) {
-        // Continue straight at the interpolated velocity, which leaves the grain.
-        sg = Segment::straight(c.bed.position, v_in, c.r, dt_);
+        // Continue from here at the interpolated velocity, which leaves the grain.
+        sg = restart(s, i, c.r, c.bed.position, v_in);
         ++version_[i];
         grow_hull(i);
         return;
@@ -180,18 +191,18 @@ void ContactScheduler::apply_bed(ParticleArrays& s, const Candidate& c,
             ++counters_.pinned;
             v_out = Vec2::Zero();
         }
-        sg = Segment::straight(c.bed.position, v_out, c.r, dt_);
+        sg = restart(s, i, c.r, c.bed.position, v_out);
     }
     ++version_[i];
     grow_hull(i);
 }
 
-void ContactScheduler::apply_pair(ParticleArrays& /*s*/, const Candidate& c,
+void ContactScheduler::apply_pair(ParticleArrays& s, const Candidate& c,
                                   std::vector<Event>& events) {
     const std::uint32_t i = c.i, j = c.j;
     Segment& si = seg_[i];
     Segment& sj = seg_[j];
-    const double shift = periodic_.image_shift(si.a.x(), sj.a.x());
+    const double shift = periodic_.image_shift(s.x[i], s.x[j]);
     const Vec2 pi = si.position(c.r), pj = sj.position(c.r);
     const Vec2 pj_image = pj + Vec2(shift, 0.0);
     const Vec2 normal = (pi - pj_image).normalized();
@@ -200,8 +211,8 @@ void ContactScheduler::apply_pair(ParticleArrays& /*s*/, const Candidate& c,
         // The chords touch while the velocities already separate: no collision, but both
         // continue straight from here so the chords do not run into each other.
         if (paper_mode_) return;
-        si = Segment::straight(pi, vi, c.r, dt_);
-        sj = Segment::straight(pj, vj, c.r, dt_);
+        si = restart(s, i, c.r, pi, vi);
+        sj = restart(s, j, c.r, pj, vj);
         ++version_[i];
         ++version_[j];
         grow_hull(i);
@@ -236,8 +247,8 @@ void ContactScheduler::apply_pair(ParticleArrays& /*s*/, const Candidate& c,
         const auto key = pair_key(i, j);
         paper_done_.insert(std::lower_bound(paper_done_.begin(), paper_done_.end(), key), key);
     }
-    si = Segment::straight(pi, out.v1, c.r, dt_);
-    sj = Segment::straight(pj, out.v2, c.r, dt_);
+    si = restart(s, i, c.r, pi, out.v1);
+    sj = restart(s, j, c.r, pj, out.v2);
     ++version_[i];
     ++version_[j];
     grow_hull(i);
@@ -258,13 +269,23 @@ void ContactScheduler::resolve(ParticleArrays& s, double t, double dt, std::vect
     }
     max_excursion_ = 0.0;
     for (std::uint32_t i = 0; i < n; ++i) {
-        seg_[i] = Segment::chord(Vec2(s.x[i], s.y[i]), Vec2(s.x_end[i], s.y_end[i]),
-                                 Vec2(s.u[i], s.v[i]), Vec2(s.u_end[i], s.v_end[i]));
+        const Vec2 p0(s.x[i], s.y[i]), p1(s.x_end[i], s.y_end[i]);
+        const Vec2 v0(s.u[i], s.v[i]), v1(s.u_end[i], s.v_end[i]);
+        if (dense_mode_ && !s.resting[i]) {
+            // The integrated path through both ends: the dense timing of spec 1.4.
+            Vec2 a0, a1;
+            dynamics_->acceleration(physics_, s, i, p0.y(), v0.x(), v0.y(), a0.x(), a0.y());
+            dynamics_->acceleration(physics_, s, i, p1.y(), v1.x(), v1.y(), a1.x(), a1.y());
+            seg_[i] = Segment::hermite(0.0, p0, v0, a0, p1, v1, a1, dt);
+        } else {
+            seg_[i] = Segment::chord(p0, p1, v0, v1);
+        }
         version_[i] = 0;
         bed_contacts_[i] = 0;
-        hull_lo_[i] = std::min(s.x[i], s.x_end[i]);
-        hull_hi_[i] = std::max(s.x[i], s.x_end[i]);
-        max_excursion_ = std::max(max_excursion_, std::abs(s.x_end[i] - s.x[i]));
+        const Extent box = extent(seg_[i], 0.0);
+        hull_lo_[i] = box.x_lo;
+        hull_hi_[i] = box.x_hi;
+        max_excursion_ = std::max({max_excursion_, s.x[i] - box.x_lo, box.x_hi - s.x[i]});
     }
     heap_.clear();
     paper_done_.clear();
@@ -276,7 +297,7 @@ void ContactScheduler::resolve(ParticleArrays& s, double t, double dt, std::vect
         for (std::uint32_t i = 0; i < n; ++i) {
             if (s.resting[i]) continue;
             broad_.for_each_in(hull_lo_[i] - reach, hull_hi_[i] + reach, [&](std::uint32_t j) {
-                if (j > i && !s.resting[j]) schedule_pair(i, j);
+                if (j > i && !s.resting[j]) schedule_pair(s, i, j);
             });
         }
     }

@@ -14,6 +14,7 @@
 #include "engine/broad_phase.hpp"
 #include "engine/collisions.hpp"
 #include "engine/events.hpp"
+#include "engine/integrator.hpp"
 #include "engine/physics.hpp"
 #include "engine/state.hpp"
 
@@ -35,6 +36,8 @@ class ContactScheduler {
                      StreamDomain stream_domain, bool all_pairs_broad_phase = false);
 
     void set_periodic(const PeriodicX& periodic) { periodic_ = periodic; }
+    // The integrator, needed by dense timing to integrate the motion after a contact.
+    void set_dynamics(const Dynamics& dynamics) { dynamics_ = &dynamics; }
 
     // Start of a step: relaunches resting particles (spec 1.6 step 5) and measures the
     // overlap left by the previous step.
@@ -67,7 +70,10 @@ class ContactScheduler {
 
     void schedule_particle(ParticleArrays& s, std::uint32_t i);
     void schedule_bed(ParticleArrays& s, std::uint32_t i);
-    void schedule_pair(std::uint32_t i, std::uint32_t j);
+    void schedule_pair(const ParticleArrays& s, std::uint32_t i, std::uint32_t j);
+    // The path after a contact at fraction r: straight, or integrated in dense timing.
+    Segment restart(const ParticleArrays& s, std::uint32_t i, double r, const Vec2& p,
+                    const Vec2& vel);
     void apply_bed(ParticleArrays& s, const Candidate& c, std::vector<Event>& events);
     void apply_pair(ParticleArrays& s, const Candidate& c, std::vector<Event>& events);
     void grow_hull(std::uint32_t i);
@@ -83,7 +89,8 @@ class ContactScheduler {
     std::uint64_t seed_;
     PeriodicX periodic_;
     BroadPhase broad_;
-    bool bed_on_, pairs_on_, paper_mode_;
+    bool bed_on_, pairs_on_, paper_mode_, dense_mode_;
+    const Dynamics* dynamics_ = nullptr;
     double t0_ = 0, dt_ = 0;
 
     // Per-step working arrays, sized once.

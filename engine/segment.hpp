@@ -1,31 +1,85 @@
-// Dynamics inside a step, as the contact stages see it: a particle moves along
-// a straight chord, position a + b r for the step fraction r in [r0, 1], with
-// its velocity interpolated linearly, c + g r (eqs. 6-7). After a contact the
-// particle keeps its new velocity for the rest of the step (g = 0).
+// Dynamics inside a step, as the contact stages see it. Over the step fraction
+// r in [r0, 1] a particle moves either
+//  - straight (timing paper/ordered): position a + b r along the chord, velocity
+//    interpolated linearly, c + g r (eqs. 6-7); after a contact it keeps its new
+//    velocity for the rest of the step (g = 0); or
+//  - curved (timing dense): the cubic Hermite interpolant of the integrated step,
+//    through the end states and accelerations; after a contact the rest of the
+//    step is integrated again from the contact state.
 #pragma once
 #include <Eigen/Core>
+#include <cmath>
 
 namespace bedload {
 
 using Vec2 = Eigen::Vector2d;
 
 struct Segment {
-    Vec2 a, b;        // position(r) = a + b r
-    Vec2 c, g;        // velocity(r) = c + g r
+    Vec2 a, b;        // straight: position(r) = a + b r
+    Vec2 c, g;        // straight: velocity(r) = c + g r
     double r0 = 0.0;  // where this segment starts in the step
+    bool curved = false;
+    Vec2 p0, v0, acc0, p1, v1, acc1;  // curved: end states at r0 and 1
+    double span = 0.0;                // curved: (1 - r0) dt, the time the segment covers
 
-    Vec2 position(double r) const { return a + b * r; }
-    Vec2 velocity(double r) const { return c + g * r; }
+    Vec2 position(double r) const {
+        if (!curved) return a + b * r;
+        const double t = (r - r0) / (1.0 - r0), t2 = t * t, t3 = t2 * t;
+        return (2 * t3 - 3 * t2 + 1) * p0 + (t3 - 2 * t2 + t) * span * v0 + (3 * t2 - 2 * t3) * p1 +
+               (t3 - t2) * span * v1;
+    }
+    Vec2 velocity(double r) const {
+        if (!curved) return c + g * r;
+        const double t = (r - r0) / (1.0 - r0), t2 = t * t, t3 = t2 * t;
+        return (2 * t3 - 3 * t2 + 1) * v0 + (t3 - 2 * t2 + t) * span * acc0 +
+               (3 * t2 - 2 * t3) * v1 + (t3 - t2) * span * acc1;
+    }
 
     // The chord from the step's start to its integrated end.
     static Segment chord(const Vec2& p0, const Vec2& p1, const Vec2& v0, const Vec2& v1) {
-        return Segment{p0, p1 - p0, v0, v1 - v0, 0.0};
+        Segment s;
+        s.a = p0, s.b = p1 - p0, s.c = v0, s.g = v1 - v0, s.r0 = 0.0;
+        return s;
     }
     // Straight motion at velocity `vel` from `p` at fraction r, over a step of length dt.
     static Segment straight(const Vec2& p, const Vec2& vel, double r, double dt) {
-        return Segment{p - vel * (dt * r), vel * dt, vel, Vec2::Zero(), r};
+        Segment s;
+        s.a = p - vel * (dt * r), s.b = vel * dt, s.c = vel, s.g = Vec2::Zero(), s.r0 = r;
+        return s;
+    }
+    // The integrated path from (p, v, acc) at fraction r to (q, w, acc_end) at the step's end.
+    static Segment hermite(double r, const Vec2& p, const Vec2& v, const Vec2& acc, const Vec2& q,
+                           const Vec2& w, const Vec2& acc_end, double dt) {
+        Segment s;
+        s.a = p;
+        s.b = q - p;  // the chord, for the broad phase
+        s.c = v;
+        s.g = Vec2::Zero();
+        s.r0 = r;
+        s.curved = true;
+        s.p0 = p, s.v0 = v, s.acc0 = acc, s.p1 = q, s.v1 = w, s.acc1 = acc_end;
+        s.span = (1.0 - r) * dt;
+        return s;
     }
 };
+
+// The box a segment sweeps from r_min to its end (curved: sampled, then padded).
+struct Extent {
+    double x_lo, x_hi, y_lo, y_hi;
+};
+inline Extent extent(const Segment& s, double r_min) {
+    const Vec2 p = s.position(r_min), q = s.position(1.0);
+    Extent e{std::min(p.x(), q.x()), std::max(p.x(), q.x()), std::min(p.y(), q.y()),
+             std::max(p.y(), q.y())};
+    if (!s.curved) return e;
+    for (int k = 1; k < 16; ++k) {
+        const Vec2 m = s.position(r_min + (1.0 - r_min) * k / 16.0);
+        e.x_lo = std::min(e.x_lo, m.x()), e.x_hi = std::max(e.x_hi, m.x());
+        e.y_lo = std::min(e.y_lo, m.y()), e.y_hi = std::max(e.y_hi, m.y());
+    }
+    const double pad = 0.05 * std::max(e.x_hi - e.x_lo, e.y_hi - e.y_lo);
+    return {e.x_lo - pad, e.x_hi + pad, e.y_lo - pad, e.y_hi + pad};
+}
 
 // Earliest r in [r_min, 1] at which |q + w r| reaches `distance` while closing in,
 // for relative position q + w r. Returns r_min when already inside and closing in
@@ -43,6 +97,83 @@ inline double first_touch(const Vec2& q, const Vec2& w, double distance, double 
     const double s = c0 / (-closing + std::sqrt(disc));
     const double r = r_min + s;
     return r <= 1.0 ? r : -1.0;
+}
+
+// Earliest r in [r_min, 1] where gap(r) reaches 0 from above, for a smooth gap along
+// curved paths (dense timing). Samples the interval, catches grazing dips between
+// samples by a golden-section search for the minimum, then bisects to rounding.
+// At r_min already inside (gap <= 0): r_min when the gap still shrinks, else -1.
+template <class Gap>
+double first_zero(const Gap& gap, double r_min) {
+    constexpr int kSamples = 16;
+    const double width = 1.0 - r_min;
+    if (width <= 0.0) return -1.0;
+    const double g_start = gap(r_min);
+    if (g_start <= 0.0) return gap(r_min + 1e-9 * width) < g_start ? r_min : -1.0;
+    auto bisect = [&](double lo, double hi) {  // gap(lo) > 0 >= gap(hi)
+        for (int k = 0; k < 200 && hi - lo > 1e-16; ++k) {
+            const double mid = 0.5 * (lo + hi);
+            (gap(mid) > 0.0 ? lo : hi) = mid;
+        }
+        return hi;
+    };
+    double r_prev2 = r_min, r_prev = r_min, g_prev2 = g_start, g_prev = g_start;
+    for (int k = 1; k <= kSamples; ++k) {
+        const double r = r_min + width * k / kSamples;
+        const double gk = gap(r);
+        if (gk <= 0.0) return bisect(r_prev, r);
+        // A dip between samples: the previous sample is a local minimum above zero.
+        if (k >= 2 && g_prev < g_prev2 && g_prev < gk) {
+            double lo = r_prev2, hi = r;
+            constexpr double phi = 0.6180339887498949;
+            double x1 = hi - phi * (hi - lo), x2 = lo + phi * (hi - lo);
+            double f1 = gap(x1), f2 = gap(x2);
+            for (int it = 0; it < 60 && f1 > 0.0 && f2 > 0.0; ++it) {
+                if (f1 < f2) {
+                    hi = x2, x2 = x1, f2 = f1;
+                    x1 = hi - phi * (hi - lo), f1 = gap(x1);
+                } else {
+                    lo = x1, x1 = x2, f1 = f2;
+                    x2 = lo + phi * (hi - lo), f2 = gap(x2);
+                }
+            }
+            if (f1 <= 0.0) return bisect(r_prev2, x1);
+            if (f2 <= 0.0) return bisect(r_prev2, x2);
+        }
+        r_prev2 = r_prev, g_prev2 = g_prev;
+        r_prev = r, g_prev = gk;
+    }
+    return -1.0;
+}
+
+// When two paths first come within `distance` (pair contacts).
+inline double first_touch(const Segment& si, const Segment& sj, const Vec2& shift, double distance,
+                          double r_min) {
+    if (!si.curved && !sj.curved)
+        return first_touch(si.a - sj.a - shift, si.b - sj.b, distance, r_min);
+    const double d2 = distance * distance;
+    return first_zero(
+        [&](double r) { return (si.position(r) - sj.position(r) - shift).squaredNorm() - d2; },
+        r_min);
+}
+
+// When a path first comes within `distance` of a fixed point (a bed grain's centre).
+inline double first_touch(const Segment& s, const Vec2& centre, double distance, double r_min) {
+    if (!s.curved) return first_touch(s.a - centre, s.b, distance, r_min);
+    const double d2 = distance * distance;
+    return first_zero([&](double r) { return (s.position(r) - centre).squaredNorm() - d2; }, r_min);
+}
+
+// When a path first crosses the height `level` downward.
+inline double first_descent_to(const Segment& s, double level, double r_min) {
+    if (!s.curved) {
+        const Vec2 start = s.position(r_min);
+        if (s.b.y() >= 0.0) return -1.0;
+        if (start.y() <= level) return r_min;
+        const double r = r_min + (level - start.y()) / s.b.y();
+        return r <= 1.0 ? r : -1.0;
+    }
+    return first_zero([&](double r) { return s.position(r).y() - level; }, r_min);
 }
 
 }  // namespace bedload

@@ -50,6 +50,7 @@ Engine::Engine(const Scene& scene, StreamDomain domain, std::size_t n, double le
       dt_(scene.numerics.dt) {
     state_.resize(n);
     scheduler_.set_periodic(periodic_);
+    scheduler_.set_dynamics(dynamics_);
     events_.reserve(64);
 }
 

@@ -1,0 +1,107 @@
+// Dense contact timing (spec 1.4): contacts on the curved path actually integrated,
+// and the motion after a contact integrated too.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "engine/simulation.hpp"
+
+using namespace bedload;
+
+namespace {
+
+constexpr double d = 0.004;
+
+// A particle falling from rest onto a flat virtual plane (alpha = 0) under gravity
+// only: the path is a parabola, which the cubic Hermite dense output reproduces.
+struct Drop {
+    double first_contact_t;
+    double y_end, v_end;
+};
+
+Drop drop(CollisionTiming timing, double height) {
+    Scene s;
+    s.mode = Mode::single;
+    s.flow.u_star = 0.0;
+    s.effects = Effects{};
+    s.effects.drag = s.effects.added_mass = s.effects.stopping = false;
+    s.bed.model = BedModel::sequence;
+    s.bed.alpha_sequence_deg = {0.0};
+    s.bed.f = 0.5;
+    s.numerics.collision_timing = timing;
+    Engine e(s, StreamDomain::particle, 1, 0.0);
+    e.state().y[0] = 0.5 * d + height;
+    Drop out{-1, 0, 0};
+    const double t_fall = std::sqrt(2.0 * height / e.physics().reduced_gravity);
+    const auto steps = std::uint64_t(std::ceil(t_fall / s.numerics.dt));
+    for (std::uint64_t k = 0; k < steps; ++k) {
+        e.step(k, true);
+        for (const auto& ev : e.step_events())
+            if (ev.kind == EventKind::bed_impact && out.first_contact_t < 0)
+                out.first_contact_t = ev.t;
+    }
+    out.y_end = e.state().y[0];
+    out.v_end = e.state().v[0];
+    return out;
+}
+
+}  // namespace
+
+TEST(DenseTiming, BedContactOnTheParabolaAndTheFlightAfterItAreExact) {
+    const double height = 0.013;  // the contact falls inside a step, not on its boundary
+    Scene probe;
+    probe.effects.added_mass = false;
+    const double g = Physics(probe).reduced_gravity, dt = probe.numerics.dt;
+    const double t_contact = std::sqrt(2.0 * height / g);
+    const double n_steps = std::ceil(t_contact / dt), rest = n_steps * dt - t_contact;
+    const double v_up = 0.5 * g * t_contact;  // f = 0.5 reverses half the impact speed
+    const double y_exact = 0.5 * d + v_up * rest - 0.5 * g * rest * rest;
+
+    const Drop dense = drop(CollisionTiming::dense, height);
+    const Drop ordered = drop(CollisionTiming::ordered, height);
+    EXPECT_NEAR(dense.first_contact_t, t_contact, 1e-12);
+    EXPECT_NEAR(dense.y_end, y_exact, 1e-12);
+    EXPECT_NEAR(dense.v_end, v_up - g * rest, 1e-12);
+    // The straight chord of the paper's method misplaces the contact by O(dt^2) ...
+    EXPECT_GT(std::abs(ordered.first_contact_t - t_contact), 1e-7);
+    // ... and continues straight after it, missing the curvature of the rest of the step.
+    EXPECT_GT(std::abs(ordered.y_end - y_exact), 1e-9);
+}
+
+TEST(DenseTiming, AgreesWithOrderedTimingForStraightMotion) {
+    auto collision_time = [](CollisionTiming timing) {
+        Scene s;
+        s.mode = Mode::group;
+        s.flow.u_star = 0.0;
+        s.effects = Effects{};
+        s.effects.drag = s.effects.added_mass = s.effects.gravity = false;
+        s.effects.bed_rebound = s.effects.stopping = false;
+        s.effects.particle_collisions = s.effects.periodic_x = true;
+        s.numerics.collision_timing = timing;
+        s.domain.length = 0.1;
+        Engine e(s, StreamDomain::particle, 2, 0.1);
+        auto& st = e.state();
+        st.x = {0.05, 0.05 + 1.3 * d};
+        st.y = {0.01, 0.01 + 0.4 * d};
+        st.u = {0.5, -0.5};
+        st.v = {0.0, 0.0};
+        e.step(0, true);
+        EXPECT_EQ(e.step_events().size(), 1u);
+        return std::array<double, 3>{e.step_events().at(0).t, st.u[0], st.v[1]};
+    };
+    const auto a = collision_time(CollisionTiming::ordered),
+               b = collision_time(CollisionTiming::dense);
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(a[std::size_t(k)], b[std::size_t(k)], 1e-12);
+}
+
+TEST(DenseTiming, TableOneGroupRunLeavesNoOverlap) {
+    Scene s = load_scene_file(std::string(BEDLOAD_SOURCE_DIR) + "/configs/table1_group.yaml",
+                              {"numerics.collision_timing=dense", "run.t_end=8", "run.spin_up=2",
+                               "run.block=2", "run.prerun_t_end=60"});
+    const RunOutcome out = simulate(s, nullptr);
+    EXPECT_GT(out.counters.particle_collisions, 20u);
+    EXPECT_LT(out.counters.max_overlap, 1e-9 * d);
+    EXPECT_LT(out.counters.max_momentum_error, 1e-12);
+    EXPECT_EQ(out.counters.energy_gains, 0u);
+    EXPECT_EQ(out.nan_count, 0u);
+}
