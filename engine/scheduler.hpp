@@ -14,6 +14,7 @@
 #include "engine/broad_phase.hpp"
 #include "engine/collisions.hpp"
 #include "engine/events.hpp"
+#include "engine/integrator.hpp"
 #include "engine/physics.hpp"
 #include "engine/state.hpp"
 
@@ -22,19 +23,21 @@ namespace bedload {
 struct ContactCounters {
     std::uint64_t bed_impacts = 0, particle_collisions = 0, stops = 0, relaunches = 0;
     std::uint64_t elastic_fallbacks = 0, relaunch_waits = 0, pinned = 0;
-    std::uint64_t energy_gains = 0;     // collisions whose kinetic energy rose beyond rounding
-    double max_overlap = 0.0;           // [m], measured at the start of every step
-    double max_momentum_error = 0.0;    // max |d(p1+p2)| / (|p1| + |p2|)
+    std::uint64_t energy_gains = 0;   // collisions whose kinetic energy rose beyond rounding
+    double max_overlap = 0.0;         // [m], measured at the start of every step
+    double max_momentum_error = 0.0;  // max |d(p1+p2)| / (|p1| + |p2|)
     double max_relative_energy_gain = 0.0;
     std::uint64_t max_events_in_step = 0;
 };
 
 class ContactScheduler {
-public:
+  public:
     ContactScheduler(const Scene& scene, const Physics& physics, const Derived& derived,
                      StreamDomain stream_domain, bool all_pairs_broad_phase = false);
 
     void set_periodic(const PeriodicX& periodic) { periodic_ = periodic; }
+    // The integrator, needed by dense timing to integrate the motion after a contact.
+    void set_dynamics(const Dynamics& dynamics) { dynamics_ = &dynamics; }
 
     // Start of a step: relaunches resting particles (spec 1.6 step 5) and measures the
     // overlap left by the previous step.
@@ -50,7 +53,7 @@ public:
     double pair_seconds() const { return pair_seconds_; }
     ContactCounters& counters() { return counters_; }
 
-private:
+  private:
     struct Candidate {
         double r;
         std::uint8_t kind;  // 0 bed, 1 pair
@@ -67,12 +70,15 @@ private:
 
     void schedule_particle(ParticleArrays& s, std::uint32_t i);
     void schedule_bed(ParticleArrays& s, std::uint32_t i);
-    void schedule_pair(std::uint32_t i, std::uint32_t j);
+    void schedule_pair(const ParticleArrays& s, std::uint32_t i, std::uint32_t j);
+    // The path after a contact at fraction r: straight, or integrated in dense timing.
+    Segment restart(const ParticleArrays& s, std::uint32_t i, double r, const Vec2& p,
+                    const Vec2& vel);
     void apply_bed(ParticleArrays& s, const Candidate& c, std::vector<Event>& events);
     void apply_pair(ParticleArrays& s, const Candidate& c, std::vector<Event>& events);
     void grow_hull(std::uint32_t i);
     Stream stream(ParticleArrays& s, std::uint32_t i) {
-        return Stream{seed_, domain_, i, &s.draws[i]};
+        return Stream{seed_, domain_, s.id[i], &s.draws[i]};
     }
 
     const Scene& scene_;
@@ -83,7 +89,8 @@ private:
     std::uint64_t seed_;
     PeriodicX periodic_;
     BroadPhase broad_;
-    bool bed_on_, pairs_on_, paper_mode_;
+    bool bed_on_, pairs_on_, paper_mode_, dense_mode_;
+    const Dynamics* dynamics_ = nullptr;
     double t0_ = 0, dt_ = 0;
 
     // Per-step working arrays, sized once.
@@ -92,7 +99,7 @@ private:
     std::vector<std::uint32_t> bed_contacts_;
     std::vector<double> hull_lo_, hull_hi_;
     double max_excursion_ = 0.0;
-    std::vector<Candidate> heap_;             // min-heap on (r, kind, i, j)
+    std::vector<Candidate> heap_;            // min-heap on (r, kind, i, j)
     std::vector<std::uint64_t> paper_done_;  // sorted pair keys collided this step (paper mode)
     ContactCounters counters_;
     double bed_seconds_ = 0, pair_seconds_ = 0;
