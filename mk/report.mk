@@ -30,6 +30,13 @@ $(OUT)/long/%/run.h5: configs/%.yaml $(BIN)
 	@mkdir -p $(@D)
 	$(BIN) run $< -o $@ $(LONG_SET)
 
+# The long group run's own strip, movie and poster (beside the movie), once the renderer exists.
+LONG_MEDIA := $(if $(wildcard mk/render.mk),$(addprefix $(OUT)/long/table1_group/,strip.png movie.mp4 poster.png))
+ifneq ($(LONG_MEDIA),)
+$(LONG_MEDIA) &: $(OUT)/long/table1_group/run.h5 $(BIN)
+	$(BIN) render $< --strip $(OUT)/long/table1_group/strip.png --movie $(OUT)/long/table1_group/movie.mp4
+endif
+
 # Sensitivity sweeps: each assumed value of spec 1.7 varied on its own, low and high, on the
 # group case. A point is KEY@VALUE; its run file is out/sweep/KEY@VALUE.h5.
 SWEEP_POINTS := bed.e@0.65 bed.e@0.85 bed.f@0.55 bed.f@0.75 \
@@ -56,7 +63,7 @@ $(OUT)/sweep/sweep.json: $(SWEEP_RUNS) mk/report.mk
 
 # The hard-case suite and the accuracy study write out/checks.json and out/study/ (spec 4)
 # from their own rules; nightly asks make whether such a rule exists, and says so if not.
-nightly: pipeline $(LONG_RUNS) $(OUT)/sweep/sweep.json
+nightly: pipeline $(LONG_RUNS) $(LONG_MEDIA) $(OUT)/sweep/sweep.json
 	@status=0; extra=''; \
 	if $(MAKE) --no-print-directory -n $(OUT)/checks.json >/dev/null 2>&1; then \
 	  $(MAKE) --no-print-directory $(OUT)/checks.json || { echo "nightly: the hard-case suite failed" >&2; status=1; }; \
@@ -69,6 +76,7 @@ nightly: pipeline $(LONG_RUNS) $(OUT)/sweep/sweep.json
 	if [ -f $(OUT)/bench/bench.json ]; then extra="$$extra --bench $(OUT)/bench/bench.json"; \
 	else echo "nightly: no $(OUT)/bench/bench.json (make bench writes it); the report says so"; fi; \
 	$(BIN) report --single $(OUT)/long/table1_single/run.h5 --group $(OUT)/long/table1_group/run.h5 \
-	  --sweep $(OUT)/sweep $(REPORT_MEDIA_FLAG) $$extra -o $(NIGHTLY_DIR) --strict || status=1; \
+	  --sweep $(OUT)/sweep $(if $(LONG_MEDIA),--media $(OUT)/long/table1_group) $$extra \
+	  -o $(NIGHTLY_DIR) --strict || status=1; \
 	echo "nightly: report at $(NIGHTLY_DIR)/index.html and $(NIGHTLY_DIR)/report.pdf"; \
 	exit $$status
