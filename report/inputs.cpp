@@ -197,7 +197,7 @@ Sweep load_sweep(const std::string& dir) {
             if (!fs::exists(bp))
                 throw InputError(
                     fmt::format("--sweep {}: baseline {} is missing", dir, bp.filename().string()));
-            sw.baseline = load_run(bp.string(), "sweep baseline");
+            sw.baseline = load_run(bp.string(), "sweep-baseline");
         }
     }
     if (!runs->is_array() || runs->empty())
@@ -218,7 +218,8 @@ Sweep load_sweep(const std::string& dir) {
         e.value = r["value"].get<double>();
         const fs::path p = sw.dir / e.file;
         if (!fs::exists(p)) fail(e.file + " is missing");
-        e.run = load_run(p.string(), e.key);
+        // The role names the run in the report and its scene file: unique per sweep file.
+        e.run = load_run(p.string(), "sweep-" + p.stem().string());
         // sweep.json must agree with the scene the run actually used.
         const double actual = scene_value(e.run.scene_yaml, e.key);
         if (!std::isfinite(actual)) fail(fmt::format("{} has no scene key {}", e.file, e.key));

@@ -33,6 +33,7 @@ thead th { border-top: 1pt solid #333; border-bottom: 0.6pt solid #333; text-ali
            font-weight: 600; padding: 1mm 1.5mm; vertical-align: bottom; }
 tbody td { padding: 0.8mm 1.5mm; border-bottom: 0.3pt solid #e2e2e2; vertical-align: top; }
 tbody tr:last-child td { border-bottom: 1pt solid #333; }
+td code, td .mono { overflow-wrap: anywhere; }
 td.num, th.num { text-align: right; font-variant-numeric: tabular-nums; white-space: nowrap; }
 tr.bad td, .bad { color: var(--bad); }
 tr.bad td:first-child { font-weight: 700; }

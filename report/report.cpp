@@ -472,10 +472,14 @@ ReportResult write_report(const ReportOptions& o) {
                     "steps", "wall [s]"},
                    rows, "The run files. Red: incomplete or failed, shown but never averaged in.",
                    {false, false, false, false, true, false, true, true, true, true, true}, cls);
-        if (sweep)
+        if (sweep) {
+            if (sweep->baseline && !sweep->baseline->scene_yaml.empty())
+                write_text(out / "scenes" / (sweep->baseline->role + ".yaml"),
+                           sweep->baseline->scene_yaml);
             for (const auto& e : sweep->entries)
                 if (!e.run.scene_yaml.empty())
                     write_text(out / "scenes" / (e.run.role + ".yaml"), e.run.scene_yaml);
+        }
     }
     {
         std::vector<std::vector<std::string>> rows = {

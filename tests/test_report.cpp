@@ -296,14 +296,18 @@ TEST(ReportBrowser, EveryReferenceResolvesAndNothingLogsToTheConsole) {
     NEED_FIXTURE();
     const fs::path dir = fx.full;
     const std::string html = slurp(dir / "index.html");
-    // Statically: every reference is relative, inside the report directory, and exists.
-    const auto refs = references(html);
-    EXPECT_GE(refs.size(), 20u);
-    for (const auto& r : refs) {
-        EXPECT_EQ(r.find("://"), std::string::npos) << r << ": the report must be self-contained";
-        EXPECT_NE(r[0], '/') << r;
-        EXPECT_EQ(r.find(".."), std::string::npos) << r;
-        EXPECT_TRUE(fs::exists(dir / r)) << r << " does not resolve";
+    // Statically, in every report: each reference is relative, inside the report directory,
+    // and exists (scene files, figure files, media).
+    for (const fs::path& d : {fx.full, fx.extras, fx.partial}) {
+        const auto refs = references(slurp(d / "index.html"));
+        EXPECT_GE(refs.size(), 20u) << d;
+        for (const auto& r : refs) {
+            EXPECT_EQ(r.find("://"), std::string::npos)
+                << r << ": the report must be self-contained";
+            EXPECT_NE(r[0], '/') << r;
+            EXPECT_EQ(r.find(".."), std::string::npos) << r;
+            EXPECT_TRUE(fs::exists(d / r)) << d << ": " << r << " does not resolve";
+        }
     }
     // In the browser: every image decodes, the video loads its metadata, the poster decodes.
     const fs::path probe = dir / "probe.html";
