@@ -108,10 +108,10 @@ std::string Page::figure(const std::string& id, const std::string& inner,
 
 void Page::table(const std::vector<std::string>& head,
                  const std::vector<std::vector<std::string>>& rows, const std::string& caption,
-                 const std::vector<bool>& numeric, const std::vector<std::string>& row_classes,
-                 bool breakable) {
-    // Long tables may break between rows (their header repeats); short ones stay whole.
-    std::string t = breakable || rows.size() > 12 ? "<table class=\"long\">\n" : "<table>\n";
+                 const std::vector<bool>& numeric, const std::vector<std::string>& row_classes) {
+    // Tables stay whole on a page; only those too long for one may break, between rows, with
+    // their header repeated.
+    std::string t = rows.size() > 12 ? "<table class=\"long\">\n" : "<table>\n";
     if (!caption.empty()) {
         ++tables_;
         t += fmt::format("<caption><b>Table {}.</b> {}</caption>\n", tables_, caption);

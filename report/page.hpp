@@ -25,7 +25,7 @@ class Page {
     void table(const std::vector<std::string>& head,
                const std::vector<std::vector<std::string>>& rows, const std::string& caption = "",
                const std::vector<bool>& numeric = {},
-               const std::vector<std::string>& row_classes = {}, bool breakable = false);
+               const std::vector<std::string>& row_classes = {});
     std::string document(const std::string& title, const std::string& header) const;
 
   private:

@@ -475,9 +475,15 @@ Figure plot_convergence(const RunData* single, const RunData* group) {
                     k < group->block_transport.size() ? group->block_transport[k] / qb : kNaN});
     if (!group || group->block_mean_u.empty()) df.row({kNaN, kNaN, kNaN});
     f.data = df.text();
-    std::string b = "set multiplot layout 1,2 margins 0.1,0.97,0.17,0.9 spacing 0.1,0\n";
+    std::string b = "set multiplot layout 1,2 margins 0.1,0.97,0.17,0.9 spacing 0.15,0\n";
     b += "set xlabel \"statistics block\"\nset key top right font \",9\"\nset offsets 0, 0, graph "
          "0.25, graph 0.05\n";
+    {
+        std::size_t blocks = 1;
+        for (const RunData* r : {single, group})
+            if (r) blocks = std::max(blocks, r->block_mean_u.size());
+        b += fmt::format("set xtics {}\n", std::max<std::size_t>(1, (blocks + 7) / 8));
+    }
     b += "set title \"(a) mean particle velocity per block\" font \",10\"\n";
     b += "set ylabel \"{/:Italic u}/{/:Italic u}_*\"\n";
     std::vector<std::string> plots;

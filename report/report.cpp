@@ -889,8 +889,7 @@ ReportResult write_report(const ReportOptions& o) {
         }
         page.table({"#", "the paper", "test", "values", "verdict"}, rows,
                    "The paper's findings (spec 1.8) against the runs. Probabilities are fractions "
-                   "of the time spent in a layer; velocities are in u*.",
-                   {}, {}, true);
+                   "of the time spent in a layer; velocities are in u*.");
     }
 
     // 7. Published comparisons.
