@@ -26,18 +26,29 @@ std::vector<std::string> Effects::names() const {
     return out;
 }
 
-std::string to_string(Mode m) { return m == Mode::single ? "single" : "group"; }
-std::string to_string(BedModel m) { return m == BedModel::geometric ? "geometric" : "uniform"; }
+std::string to_string(Mode m) {
+    return m == Mode::single ? "single" : "group";
+}
+std::string to_string(BedModel m) {
+    return m == BedModel::geometric ? "geometric" : "uniform";
+}
 std::string to_string(IntegratorKind k) {
     switch (k) {
-        case IntegratorKind::euler: return "euler";
-        case IntegratorKind::heun: return "heun";
-        case IntegratorKind::rk4: return "rk4";
+        case IntegratorKind::euler:
+            return "euler";
+        case IntegratorKind::heun:
+            return "heun";
+        case IntegratorKind::rk4:
+            return "rk4";
     }
     return "?";
 }
-std::string to_string(CollisionTiming c) { return c == CollisionTiming::paper ? "paper" : "ordered"; }
-std::string to_string(ColorBy c) { return c == ColorBy::speed ? "speed" : "id"; }
+std::string to_string(CollisionTiming c) {
+    return c == CollisionTiming::paper ? "paper" : "ordered";
+}
+std::string to_string(ColorBy c) {
+    return c == ColorBy::speed ? "speed" : "id";
+}
 
 std::size_t edit_distance(const std::string& a, const std::string& b) {
     std::vector<std::size_t> row(b.size() + 1);
@@ -47,7 +58,8 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
         row[0] = i;
         for (std::size_t j = 1; j <= b.size(); ++j) {
             const std::size_t up = row[j];
-            row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] != b[j - 1] ? 1u : 0u)});
+            row[j] =
+                std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] != b[j - 1] ? 1u : 0u)});
             diag = up;
         }
     }
@@ -88,10 +100,18 @@ struct Range {
     }
 };
 const Range any{};
-Range positive() { return {0.0, Range{}.hi, true, false}; }
-Range non_negative() { return {0.0, Range{}.hi, false, false}; }
-Range closed(double lo, double hi) { return {lo, hi, false, false}; }
-Range above(double lo) { return {lo, Range{}.hi, true, false}; }
+Range positive() {
+    return {0.0, Range{}.hi, true, false};
+}
+Range non_negative() {
+    return {0.0, Range{}.hi, false, false};
+}
+Range closed(double lo, double hi) {
+    return {lo, hi, false, false};
+}
+Range above(double lo) {
+    return {lo, Range{}.hi, true, false};
+}
 
 struct Context {
     std::string origin;
@@ -106,16 +126,19 @@ struct Context {
     }
 };
 
-[[noreturn]] void fail(const std::string& msg) { throw InputError(msg); }
+[[noreturn]] void fail(const std::string& msg) {
+    throw InputError(msg);
+}
 
 // One YAML mapping at a dotted key path. Records which keys were read, so that
 // finish() can reject the rest naming the closest valid key.
 class Section {
-public:
+  public:
     Section(YAML::Node node, std::string path, const Context& ctx)
         : node_(std::move(node)), path_(std::move(path)), ctx_(ctx) {
         if (node_.IsDefined() && !node_.IsNull() && !node_.IsMap())
-            fail(fmt::format("{}: '{}' must be a mapping of keys", ctx_.where(node_, path_), path_));
+            fail(
+                fmt::format("{}: '{}' must be a mapping of keys", ctx_.where(node_, path_), path_));
     }
 
     std::string key_path(const std::string& key) const {
@@ -181,7 +204,8 @@ public:
     std::string text(const std::string& key, const std::string& fallback) {
         if (!present(key)) return fallback;
         const YAML::Node n = get(key);
-        if (!n.IsScalar()) fail(fmt::format("{}: '{}' must be a string", where(key), key_path(key)));
+        if (!n.IsScalar())
+            fail(fmt::format("{}: '{}' must be a string", where(key), key_path(key)));
         return n.Scalar();
     }
     template <class Enum>
@@ -229,7 +253,7 @@ public:
     const std::string& path() const { return path_; }
     const Context& context() const { return ctx_; }
 
-private:
+  private:
     static std::string scalar_text(const YAML::Node& n) {
         return n.IsScalar() ? n.Scalar() : (n.IsSequence() ? "<list>" : "<mapping>");
     }
@@ -289,9 +313,9 @@ void reject_duplicate_keys(const YAML::Node& node, const std::string& path, cons
     }
 }
 
-const std::vector<std::string> kEffectNames = {
-    "drag",       "added_mass", "gravity", "bed_rebound", "stopping", "particle_collisions",
-    "periodic_x", "lift",       "turbulence"};
+const std::vector<std::string> kEffectNames = {"drag",        "added_mass", "gravity",
+                                               "bed_rebound", "stopping",   "particle_collisions",
+                                               "periodic_x",  "lift",       "turbulence"};
 
 Effects read_effects(Section& top) {
     if (!top.present("effects")) return Effects{};
@@ -328,39 +352,47 @@ void check_combinations(const Scene& s, const std::string& origin) {
     auto reject = [&](const std::string& why) { fail(fmt::format("{}: {}", origin, why)); };
     if (e.stopping && !e.bed_rebound)
         reject("effect 'stopping' needs 'bed_rebound' (the stop test follows a bed contact)");
-    if (e.lift && !e.drag) reject("effect 'lift' needs 'drag' (both act through the relative flow)");
+    if (e.lift && !e.drag)
+        reject("effect 'lift' needs 'drag' (both act through the relative flow)");
     if (e.turbulence)
         reject("effect 'turbulence' is not available in this version; remove it from 'effects'");
     if (s.mode == Mode::single) {
         if (e.particle_collisions)
-            reject("effect 'particle_collisions' needs mode: group (a single particle has no partner)");
-        if (e.periodic_x) reject("effect 'periodic_x' needs mode: group (single runs have no domain)");
+            reject(
+                "effect 'particle_collisions' needs mode: group (a single particle has no "
+                "partner)");
+        if (e.periodic_x)
+            reject("effect 'periodic_x' needs mode: group (single runs have no domain)");
         if (s.particles.initial.size() > 1)
-            reject(fmt::format("mode: single takes at most one entry in 'particles.initial', got {}",
-                               s.particles.initial.size()));
+            reject(
+                fmt::format("mode: single takes at most one entry in 'particles.initial', got {}",
+                            s.particles.initial.size()));
     } else {
         if (!s.particles.initial.empty()) {
             if (!s.domain.length)
-                reject("'particles.initial' needs an explicit 'domain.length' (no pre-run is made)");
+                reject(
+                    "'particles.initial' needs an explicit 'domain.length' (no pre-run is made)");
             if (s.particles.count && *s.particles.count != int(s.particles.initial.size()))
                 reject(fmt::format("'particles.count' = {} but 'particles.initial' has {} entries",
                                    *s.particles.count, s.particles.initial.size()));
         } else if (!s.effects.bed_rebound || !s.effects.gravity) {
-            reject("mode: group without 'particles.initial' samples its start from a saltation "
-                   "pre-run, which needs the effects 'gravity' and 'bed_rebound'");
+            reject(
+                "mode: group without 'particles.initial' samples its start from a saltation "
+                "pre-run, which needs the effects 'gravity' and 'bed_rebound'");
         }
         if (s.domain.length && *s.domain.length < 4 * s.sediment.diameter)
-            reject(fmt::format("'domain.length' = {} m is shorter than 4 d = {} m", *s.domain.length,
-                               4 * s.sediment.diameter));
+            reject(fmt::format("'domain.length' = {} m is shorter than 4 d = {} m",
+                               *s.domain.length, 4 * s.sediment.diameter));
         if (!s.particles.count && s.particles.initial.empty()) {
             const double g = 9.81;
             const double tau = s.flow.tau_star.value_or(
                 s.flow.u_star * s.flow.u_star /
                 ((s.sediment.specific_gravity - 1) * g * s.sediment.diameter));
             if (tau <= 0.047)
-                reject(fmt::format("particles.count: auto needs tau* > 0.047 (Meyer-Peter & "
-                                   "Mueller predicts no transport); tau* = {:.4g}",
-                                   tau));
+                reject(
+                    fmt::format("particles.count: auto needs tau* > 0.047 (Meyer-Peter & "
+                                "Mueller predicts no transport); tau* = {:.4g}",
+                                tau));
         }
     }
     if (s.run.spin_up >= s.run.t_end)
@@ -371,11 +403,13 @@ void check_combinations(const Scene& s, const std::string& origin) {
     const int n = s.particles.count.value_or(int(s.particles.initial.size()));
     for (int id : s.output.particles)
         if (n > 0 && id >= n)
-            reject(fmt::format("'output.particles' names particle {}, but there are only {}", id, n));
+            reject(
+                fmt::format("'output.particles' names particle {}, but there are only {}", id, n));
 }
 
 Scene parse(const YAML::Node& root, const Context& ctx) {
-    if (!root.IsMap()) fail(fmt::format("{}: a scene must be a YAML mapping of sections", ctx.origin));
+    if (!root.IsMap())
+        fail(fmt::format("{}: a scene must be a YAML mapping of sections", ctx.origin));
     Scene s;
     Section top(root, "", ctx);
     s.name = top.text("scene", s.name);
@@ -390,7 +424,8 @@ Scene parse(const YAML::Node& root, const Context& ctx) {
     {
         Section f = top.child("sediment");
         s.sediment.diameter = f.number("diameter", s.sediment.diameter, positive());
-        s.sediment.specific_gravity = f.number("specific_gravity", s.sediment.specific_gravity, above(1.0));
+        s.sediment.specific_gravity =
+            f.number("specific_gravity", s.sediment.specific_gravity, above(1.0));
         s.sediment.drag_coefficient_inf =
             f.number("drag_coefficient_inf", s.sediment.drag_coefficient_inf, non_negative());
         s.sediment.added_mass_coefficient =
@@ -411,14 +446,17 @@ Scene parse(const YAML::Node& root, const Context& ctx) {
     }
     {
         Section f = top.child("bed");
-        s.bed.model = f.choice<BedModel>("model", s.bed.model,
-                                         {{"geometric", BedModel::geometric}, {"uniform", BedModel::uniform}});
+        s.bed.model = f.choice<BedModel>(
+            "model", s.bed.model,
+            {{"geometric", BedModel::geometric}, {"uniform", BedModel::uniform}});
         s.bed.spacing_d = f.number("spacing_d", s.bed.spacing_d, {0.0, 2.0, true, false});
         s.bed.jitter_d = f.number("jitter_d", s.bed.jitter_d, closed(0.0, 0.5));
         s.bed.e = f.number("e", s.bed.e, closed(0, 1));
         s.bed.f = f.number("f", s.bed.f, closed(0, 1));
-        s.bed.stop_protrusion_d = f.number("stop_protrusion_d", s.bed.stop_protrusion_d, closed(0, 1));
-        s.bed.alpha_max_deg = f.number("alpha_max_deg", s.bed.alpha_max_deg, {0.0, 90.0, false, true});
+        s.bed.stop_protrusion_d =
+            f.number("stop_protrusion_d", s.bed.stop_protrusion_d, closed(0, 1));
+        s.bed.alpha_max_deg =
+            f.number("alpha_max_deg", s.bed.alpha_max_deg, {0.0, 90.0, false, true});
         f.finish();
     }
     {
@@ -426,7 +464,8 @@ Scene parse(const YAML::Node& root, const Context& ctx) {
         if (auto c = f.integer_or_auto("count", 1, 100'000'000)) s.particles.count = int(*c);
         s.particles.e_p = f.number("e_p", s.particles.e_p, closed(0, 1));
         s.particles.f_p = f.number("f_p", s.particles.f_p, closed(0, 1));
-        s.particles.elastic_below = f.number("elastic_below", s.particles.elastic_below, non_negative());
+        s.particles.elastic_below =
+            f.number("elastic_below", s.particles.elastic_below, non_negative());
         s.particles.pickup_u_ustar = f.number("pickup_u_ustar", s.particles.pickup_u_ustar, any);
         s.particles.pickup_v_ustar = f.number("pickup_v_ustar", s.particles.pickup_v_ustar, any);
         s.particles.pickup_y_d = f.number("pickup_y_d", s.particles.pickup_y_d, closed(0.5, 50.0));
@@ -440,7 +479,8 @@ Scene parse(const YAML::Node& root, const Context& ctx) {
                 InitialState st{};
                 for (const char* k : {"x", "y", "u", "v"})
                     if (!p.present(k))
-                        fail(fmt::format("{}: '{}' needs '{}'", ctx.where(list[i], p.path()), p.path(), k));
+                        fail(fmt::format("{}: '{}' needs '{}'", ctx.where(list[i], p.path()),
+                                         p.path(), k));
                 st.x = p.number("x", 0, any);
                 st.y = p.number("y", 0, any);
                 st.u = p.number("u", 0, any);
@@ -460,15 +500,16 @@ Scene parse(const YAML::Node& root, const Context& ctx) {
     s.effects = read_effects(top);
     {
         Section f = top.child("numerics");
-        s.numerics.integrator = f.choice<IntegratorKind>(
-            "integrator", s.numerics.integrator,
-            {{"euler", IntegratorKind::euler}, {"heun", IntegratorKind::heun}, {"rk4", IntegratorKind::rk4}});
+        s.numerics.integrator = f.choice<IntegratorKind>("integrator", s.numerics.integrator,
+                                                         {{"euler", IntegratorKind::euler},
+                                                          {"heun", IntegratorKind::heun},
+                                                          {"rk4", IntegratorKind::rk4}});
         s.numerics.dt = f.number("dt", s.numerics.dt, {0.0, 1.0, true, false});
         s.numerics.collision_timing = f.choice<CollisionTiming>(
             "collision_timing", s.numerics.collision_timing,
             {{"paper", CollisionTiming::paper}, {"ordered", CollisionTiming::ordered}});
-        s.numerics.max_contacts_per_particle =
-            int(f.integer("max_contacts_per_particle", s.numerics.max_contacts_per_particle, 1, 1'000'000));
+        s.numerics.max_contacts_per_particle = int(f.integer(
+            "max_contacts_per_particle", s.numerics.max_contacts_per_particle, 1, 1'000'000));
         f.finish();
     }
     {
@@ -478,9 +519,10 @@ Scene parse(const YAML::Node& root, const Context& ctx) {
         s.run.block = f.number("block", s.run.block, positive());
         s.run.convergence_tol = f.number("convergence_tol", s.run.convergence_tol, positive());
         s.run.min_blocks = int(f.integer("min_blocks", s.run.min_blocks, 1, 1'000'000));
-        s.run.seed = std::uint64_t(f.integer("seed", (long long)s.run.seed, 0,
-                                             std::numeric_limits<long long>::max()));
-        s.run.output_stride = int(f.integer("output_stride", s.run.output_stride, 1, 1'000'000'000));
+        s.run.seed = std::uint64_t(
+            f.integer("seed", (long long)s.run.seed, 0, std::numeric_limits<long long>::max()));
+        s.run.output_stride =
+            int(f.integer("output_stride", s.run.output_stride, 1, 1'000'000'000));
         s.run.prerun_t_end = f.number("prerun_t_end", s.run.prerun_t_end, positive());
         f.finish();
     }
@@ -495,7 +537,8 @@ Scene parse(const YAML::Node& root, const Context& ctx) {
         s.output.trajectories = f.flag("trajectories", s.output.trajectories);
         s.output.t_start = f.optional_number("t_start", non_negative());
         s.output.t_stop = f.optional_number("t_stop", non_negative());
-        for (auto id : f.integer_list("particles", 0, 100'000'000)) s.output.particles.push_back(int(id));
+        for (auto id : f.integer_list("particles", 0, 100'000'000))
+            s.output.particles.push_back(int(id));
         s.output.float32 = f.flag("float32", s.output.float32);
         s.output.events = f.flag("events", s.output.events);
         s.output.events_t_start = f.optional_number("events_t_start", non_negative());
@@ -557,8 +600,7 @@ void apply_override(YAML::Node& root, const std::string& assignment, Context& ct
             node[parts[i]] = YAML::Node(YAML::NodeType::Map);
             next.reset(node[parts[i]]);
         }
-        if (!next.IsMap())
-            fail(fmt::format("--set {}: '{}' is not a section", path, parts[i]));
+        if (!next.IsMap()) fail(fmt::format("--set {}: '{}' is not a section", path, parts[i]));
         node.reset(next);
     }
     node[parts.back()] = value;
@@ -595,14 +637,18 @@ Scene load_scene_file(const std::string& path, const std::vector<std::string>& o
 }
 
 namespace {
-std::string num(double x) { return fmt::format("{}", x); }
+std::string num(double x) {
+    return fmt::format("{}", x);
+}
 template <class T>
 void emit_optional(YAML::Emitter& out, const char* key, const std::optional<T>& v,
                    const char* absent = nullptr) {
     out << YAML::Key << key << YAML::Value;
     if (v) {
-        if constexpr (std::is_floating_point_v<T>) out << num(*v);
-        else out << *v;
+        if constexpr (std::is_floating_point_v<T>)
+            out << num(*v);
+        else
+            out << *v;
     } else if (absent) {
         out << absent;
     } else {
@@ -635,8 +681,10 @@ std::string emit_scene(const Scene& s) {
     out << YAML::Key << "sediment" << YAML::Value << YAML::BeginMap;
     out << YAML::Key << "diameter" << YAML::Value << num(s.sediment.diameter);
     out << YAML::Key << "specific_gravity" << YAML::Value << num(s.sediment.specific_gravity);
-    out << YAML::Key << "drag_coefficient_inf" << YAML::Value << num(s.sediment.drag_coefficient_inf);
-    out << YAML::Key << "added_mass_coefficient" << YAML::Value << num(s.sediment.added_mass_coefficient);
+    out << YAML::Key << "drag_coefficient_inf" << YAML::Value
+        << num(s.sediment.drag_coefficient_inf);
+    out << YAML::Key << "added_mass_coefficient" << YAML::Value
+        << num(s.sediment.added_mass_coefficient);
     out << YAML::EndMap;
 
     out << YAML::Key << "flow" << YAML::Value << YAML::BeginMap;
@@ -695,7 +743,8 @@ std::string emit_scene(const Scene& s) {
     out << YAML::Key << "integrator" << YAML::Value << to_string(s.numerics.integrator);
     out << YAML::Key << "dt" << YAML::Value << num(s.numerics.dt);
     out << YAML::Key << "collision_timing" << YAML::Value << to_string(s.numerics.collision_timing);
-    out << YAML::Key << "max_contacts_per_particle" << YAML::Value << s.numerics.max_contacts_per_particle;
+    out << YAML::Key << "max_contacts_per_particle" << YAML::Value
+        << s.numerics.max_contacts_per_particle;
     out << YAML::EndMap;
 
     out << YAML::Key << "run" << YAML::Value << YAML::BeginMap;
