@@ -122,12 +122,25 @@ struct Context {
             if (key_path == o || key_path.rfind(o + ".", 0) == 0) return "--set " + o;
         if (node.IsDefined() && node.Mark().line >= 0)
             return fmt::format("{}:{}", origin, node.Mark().line + 1);
+        // A section that only a --set created (it has no place in the file).
+        for (const auto& o : overridden)
+            if (o.rfind(key_path + ".", 0) == 0) return "--set " + o;
         return origin;
     }
 };
 
+// Errors are one line: line breaks inside quoted values are shown escaped.
 [[noreturn]] void fail(const std::string& msg) {
-    throw InputError(msg);
+    std::string line;
+    for (const char c : msg) {
+        if (c == '\n')
+            line += "\\n";
+        else if (c == '\r')
+            line += "\\r";
+        else
+            line += c;
+    }
+    throw InputError(line);
 }
 
 // One YAML mapping at a dotted key path. Records which keys were read, so that
