@@ -17,7 +17,9 @@ namespace bedload::app {
 
 namespace {
 std::atomic<bool> g_interrupt{false};
-extern "C" void on_signal(int) { g_interrupt.store(true); }
+extern "C" void on_signal(int) {
+    g_interrupt.store(true);
+}
 
 bool is_run_file(const std::string& path) {
     return path.size() > 3 && (path.ends_with(".h5") || path.ends_with(".h5.part"));
@@ -34,7 +36,8 @@ void register_run(CLI::App& app) {
     auto opts = std::make_shared<RunOptions>();
     CLI::App* cmd = app.add_subcommand(
         "run", "Run a scene (YAML), or re-run the effective scene stored in a run file (.h5)");
-    cmd->add_option("input", opts->input, "SCENE.yaml, or RUN.h5 to re-run its stored scene")->required();
+    cmd->add_option("input", opts->input, "SCENE.yaml, or RUN.h5 to re-run its stored scene")
+        ->required();
     cmd->add_option("-o,--output", opts->output, "the run file to write (RUN.h5)")->required();
     cmd->add_option("--set", opts->overrides, "override a scene key: key.path=value (YAML value)");
     cmd->add_option("--threads", opts->threads, "OpenMP threads (default: all cores)");
@@ -60,14 +63,16 @@ void register_run(CLI::App& app) {
         try {
             out = simulate(scene, &writer, control);
         } catch (const Interrupted&) {
-            throw std::runtime_error(fmt::format(
-                "interrupted; the partial run is kept in {} (marked incomplete)", writer.part_path()));
+            throw std::runtime_error(
+                fmt::format("interrupted; the partial run is kept in {} (marked incomplete)",
+                            writer.part_path()));
         } catch (const InputError&) {
             std::error_code ec;
             std::filesystem::remove(writer.part_path(), ec);  // nothing was simulated
             throw;
         } catch (const std::exception& e) {
-            throw std::runtime_error(fmt::format("{} (partial run kept in {})", e.what(), writer.part_path()));
+            throw std::runtime_error(
+                fmt::format("{} (partial run kept in {})", e.what(), writer.part_path()));
         }
         fmt::print("{}: {} mode, N = {}, {:.6g} s simulated in {} steps, {}, wall {:.3g} s\n",
                    opts->output, to_string(out.effective.mode), out.n, out.simulated, out.steps,

@@ -47,18 +47,21 @@ void set_attr(H5::H5Object& obj, const std::string& name, const std::string& val
 }
 void set_attr(H5::H5Object& obj, const std::string& name, double value) {
     if (obj.attrExists(name)) obj.removeAttr(name);
-    H5::Attribute a = obj.createAttribute(name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(H5S_SCALAR));
+    H5::Attribute a =
+        obj.createAttribute(name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(H5S_SCALAR));
     a.write(H5::PredType::NATIVE_DOUBLE, &value);
 }
 void set_attr_int(H5::H5Object& obj, const std::string& name, std::int64_t value) {
     if (obj.attrExists(name)) obj.removeAttr(name);
-    H5::Attribute a = obj.createAttribute(name, H5::PredType::NATIVE_INT64, H5::DataSpace(H5S_SCALAR));
+    H5::Attribute a =
+        obj.createAttribute(name, H5::PredType::NATIVE_INT64, H5::DataSpace(H5S_SCALAR));
     a.write(H5::PredType::NATIVE_INT64, &value);
 }
 void set_attr_flag(H5::H5Object& obj, const std::string& name, bool value) {
     if (obj.attrExists(name)) obj.removeAttr(name);
     const std::uint8_t v = value ? 1 : 0;
-    H5::Attribute a = obj.createAttribute(name, H5::PredType::NATIVE_UINT8, H5::DataSpace(H5S_SCALAR));
+    H5::Attribute a =
+        obj.createAttribute(name, H5::PredType::NATIVE_UINT8, H5::DataSpace(H5S_SCALAR));
     a.write(H5::PredType::NATIVE_UINT8, &v);
 }
 
@@ -70,7 +73,8 @@ void put(H5::Group& g, const std::string& name, const std::vector<double>& data,
     if (g.nameExists(name)) {
         ds = g.openDataSet(name);
     } else {
-        ds = g.createDataSet(name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(1, &n), dataset_plist());
+        ds = g.createDataSet(name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(1, &n),
+                             dataset_plist());
         if (!units.empty()) set_attr(ds, "units", units);
     }
     if (n > 0) ds.write(data.data(), H5::PredType::NATIVE_DOUBLE);
@@ -78,7 +82,7 @@ void put(H5::Group& g, const std::string& name, const std::vector<double>& data,
 
 // An append-only, chunked, compressed dataset of rows of `width` values.
 class Series {
-public:
+  public:
     Series() = default;
     Series(H5::Group& g, const std::string& name, const H5::PredType& file_type, hsize_t width,
            const std::string& units, hsize_t chunk_rows = 0) {
@@ -86,7 +90,8 @@ public:
         const int rank = width == 0 ? 1 : 2;
         hsize_t dims[2] = {0, width}, maxdims[2] = {H5S_UNLIMITED, width};
         if (chunk_rows == 0)
-            chunk_rows = std::max<hsize_t>(1, std::min<hsize_t>(4096, 65536 / std::max<hsize_t>(width, 1)));
+            chunk_rows =
+                std::max<hsize_t>(1, std::min<hsize_t>(4096, 65536 / std::max<hsize_t>(width, 1)));
         hsize_t chunk[2] = {chunk_rows, std::max<hsize_t>(1, std::min<hsize_t>(width, 65536))};
         H5::DSetCreatPropList p = dataset_plist();
         p.setChunk(rank, chunk);
@@ -113,7 +118,7 @@ public:
     H5::DataSet& dataset() { return ds_; }
     hsize_t rows() const { return rows_; }
 
-private:
+  private:
     H5::DataSet ds_;
     hsize_t width_ = 0, rows_ = 0;
 };
@@ -190,13 +195,15 @@ struct RunFileWriter::Impl {
         put(stats, "momentum_flux_up", sum.momentum_flux, "N/m");
         set_attr(stats, "mean_u_m_s", sum.mean_u);
         set_attr(stats, "mean_u_stderr_m_s", st.mean_u_stderr());
-        set_attr(stats, "mean_u_over_ustar", scene.flow.u_star > 0 ? sum.mean_u / scene.flow.u_star : std::nan(""));
+        set_attr(stats, "mean_u_over_ustar",
+                 scene.flow.u_star > 0 ? sum.mean_u / scene.flow.u_star : std::nan(""));
         set_attr(stats, "mean_hop_height_over_d", sum.mean_hop_height_d);
         set_attr(stats, "mean_hop_length_over_d", sum.mean_hop_length_d);
         set_attr(stats, "mean_hop_duration_s", sum.mean_hop_duration_s);
         set_attr(stats, "hops_per_sequence", sum.hops_per_sequence);
         set_attr_int(stats, "hops", std::int64_t(sum.hops));
-        set_attr(stats, "transport_rate_m2_s", scene.mode == Mode::group ? sum.transport_rate : std::nan(""));
+        set_attr(stats, "transport_rate_m2_s",
+                 scene.mode == Mode::group ? sum.transport_rate : std::nan(""));
         set_attr(stats, "collisions_per_second", sum.collisions_per_second);
         set_attr(stats, "overflow_fraction", sum.overflow_fraction);
         set_attr(stats, "duration_s", sum.duration);
@@ -208,7 +215,8 @@ struct RunFileWriter::Impl {
             blk_pdf.append(all[b].existence_pdf, H5::PredType::NATIVE_DOUBLE);
             blk_u.append(optional_to_nan(all[b].u_over_ustar), H5::PredType::NATIVE_DOUBLE);
             blk_mean_u.append(std::vector<double>{all[b].mean_u}, H5::PredType::NATIVE_DOUBLE);
-            blk_transport.append(std::vector<double>{all[b].transport_rate}, H5::PredType::NATIVE_DOUBLE);
+            blk_transport.append(std::vector<double>{all[b].transport_rate},
+                                 H5::PredType::NATIVE_DOUBLE);
             blk_collisions.append(std::vector<double>{all[b].collisions_per_second},
                                   H5::PredType::NATIVE_DOUBLE);
         }
@@ -227,8 +235,9 @@ struct RunFileWriter::Impl {
         }
         const auto seq = st.hops_per_sequence();
         if (seq.size() > sequences_written) {
-            seq_hops.append(std::vector<double>(seq.begin() + std::ptrdiff_t(sequences_written), seq.end()),
-                            H5::PredType::NATIVE_DOUBLE);
+            seq_hops.append(
+                std::vector<double>(seq.begin() + std::ptrdiff_t(sequences_written), seq.end()),
+                H5::PredType::NATIVE_DOUBLE);
             sequences_written = seq.size();
         }
     }
@@ -249,7 +258,8 @@ RunFileWriter::RunFileWriter(const std::string& final_path)
         H5Pset_obj_track_times(fcpl.getId(), false);
         impl_->file = H5::H5File(part_path_, H5F_ACC_TRUNC, fcpl);
     } catch (const H5::Exception&) {
-        throw InputError(fmt::format("{}: cannot write the run file here (permission or path)", part_path_));
+        throw InputError(
+            fmt::format("{}: cannot write the run file here (permission or path)", part_path_));
     }
     set_attr(impl_->file, "schema", std::string(kRunSchema));
     set_attr(impl_->file, "code_version", std::string(BEDLOAD_VERSION));
@@ -276,11 +286,13 @@ void RunFileWriter::begin(const Scene& sc, std::size_t n, std::optional<double> 
     set_attr(m.file, "scene_name", sc.name);
     {
         H5::StrType st = string_type();
-        H5::DataSet ds = m.file.createDataSet("scene", st, H5::DataSpace(H5S_SCALAR), dataset_plist());
+        H5::DataSet ds =
+            m.file.createDataSet("scene", st, H5::DataSpace(H5S_SCALAR), dataset_plist());
         const std::string yaml = emit_scene(sc);
         const char* c = yaml.c_str();
         ds.write(&c, st);
-        set_attr(ds, "format", std::string("YAML: the effective scene (bedload run RUN.h5 re-runs it)"));
+        set_attr(ds, "format",
+                 std::string("YAML: the effective scene (bedload run RUN.h5 re-runs it)"));
     }
     H5::Group run = make_group(m.file, "run");
     set_attr_int(run, "N", std::int64_t(n));
@@ -342,8 +354,10 @@ void RunFileWriter::begin(const Scene& sc, std::size_t n, std::optional<double> 
     m.blk_pdf = Series(m.blocks, "existence_pdf", H5::PredType::NATIVE_DOUBLE, bins, "", 16);
     m.blk_u = Series(m.blocks, "u_over_ustar", H5::PredType::NATIVE_DOUBLE, bins, "", 16);
     m.blk_mean_u = Series(m.blocks, "mean_u", H5::PredType::NATIVE_DOUBLE, 0, "m/s", 64);
-    m.blk_transport = Series(m.blocks, "transport_rate", H5::PredType::NATIVE_DOUBLE, 0, "m^2/s", 64);
-    m.blk_collisions = Series(m.blocks, "collisions_per_second", H5::PredType::NATIVE_DOUBLE, 0, "1/s", 64);
+    m.blk_transport =
+        Series(m.blocks, "transport_rate", H5::PredType::NATIVE_DOUBLE, 0, "m^2/s", 64);
+    m.blk_collisions =
+        Series(m.blocks, "collisions_per_second", H5::PredType::NATIVE_DOUBLE, 0, "1/s", 64);
     m.hop_h = Series(m.hops, "height_over_d", H5::PredType::NATIVE_DOUBLE, 0, "");
     m.hop_l = Series(m.hops, "length_over_d", H5::PredType::NATIVE_DOUBLE, 0, "");
     m.hop_d = Series(m.hops, "duration_s", H5::PredType::NATIVE_DOUBLE, 0, "s");
@@ -394,7 +408,8 @@ void RunFileWriter::events(const std::vector<Event>& step_events) {
     for (const Event& ev : step_events) {
         if (out.events_t_start && ev.t < *out.events_t_start) continue;
         if (out.events_t_stop && ev.t > *out.events_t_stop) continue;
-        const bool listed = m.event_of[std::size_t(ev.i)] || (ev.j >= 0 && m.event_of[std::size_t(ev.j)]);
+        const bool listed =
+            m.event_of[std::size_t(ev.i)] || (ev.j >= 0 && m.event_of[std::size_t(ev.j)]);
         if (!listed) continue;
         double x = ev.x;
         if (m.length > 0) x -= m.length * std::floor(x / m.length);
@@ -426,7 +441,8 @@ void RunFileWriter::finish(const RunOutcome& o, const Statistics& stats) {
     set_attr_int(run, "steps", std::int64_t(o.steps));
     set_attr_flag(m.file, "converged", o.converged);
 
-    H5::Group counts = m.file.nameExists("counts") ? m.file.openGroup("counts") : make_group(m.file, "counts");
+    H5::Group counts =
+        m.file.nameExists("counts") ? m.file.openGroup("counts") : make_group(m.file, "counts");
     set_attr_int(counts, "bed_impacts", std::int64_t(o.counters.bed_impacts));
     set_attr_int(counts, "particle_collisions", std::int64_t(o.counters.particle_collisions));
     set_attr_int(counts, "stops", std::int64_t(o.counters.stops));
@@ -435,7 +451,8 @@ void RunFileWriter::finish(const RunOutcome& o, const Statistics& stats) {
     set_attr_int(counts, "relaunch_waits", std::int64_t(o.counters.relaunch_waits));
     set_attr_int(counts, "pinned", std::int64_t(o.counters.pinned));
 
-    H5::Group checks = m.file.nameExists("checks") ? m.file.openGroup("checks") : make_group(m.file, "checks");
+    H5::Group checks =
+        m.file.nameExists("checks") ? m.file.openGroup("checks") : make_group(m.file, "checks");
     set_attr_int(checks, "nan_count", std::int64_t(o.nan_count));
     set_attr(checks, "max_overlap_over_d", o.counters.max_overlap / d);
     set_attr(checks, "max_momentum_error", o.counters.max_momentum_error);
@@ -443,7 +460,8 @@ void RunFileWriter::finish(const RunOutcome& o, const Statistics& stats) {
     set_attr(checks, "max_relative_energy_gain", o.counters.max_relative_energy_gain);
     set_attr_int(checks, "max_events_in_step", std::int64_t(o.counters.max_events_in_step));
 
-    H5::Group timing = m.file.nameExists("timing") ? m.file.openGroup("timing") : make_group(m.file, "timing");
+    H5::Group timing =
+        m.file.nameExists("timing") ? m.file.openGroup("timing") : make_group(m.file, "timing");
     set_attr(timing, "wall_s", o.times.wall);
     set_attr(timing, "prerun_s", o.times.prerun);
     set_attr(timing, "forces_integration_s", o.times.forces_integration);
@@ -452,7 +470,8 @@ void RunFileWriter::finish(const RunOutcome& o, const Statistics& stats) {
     set_attr(timing, "statistics_s", o.times.statistics);
     set_attr(timing, "output_s", o.times.output);
 
-    const std::string status = o.complete ? "complete" : (failure_.empty() ? "interrupted" : "failed");
+    const std::string status =
+        o.complete ? "complete" : (failure_.empty() ? "interrupted" : "failed");
     set_attr(m.file, "status", status);
     if (!failure_.empty()) set_attr(m.file, "failure", failure_);
     set_attr_flag(m.file, "complete", o.complete);
@@ -477,7 +496,8 @@ RunFileReader::RunFileReader(const std::string& path) : path_(path) {
     } catch (const std::exception&) {
     }
     if (schema != kRunSchema)
-        throw InputError(fmt::format("{}: not a bedload run file (no schema '{}')", path, kRunSchema));
+        throw InputError(
+            fmt::format("{}: not a bedload run file (no schema '{}')", path, kRunSchema));
 }
 
 bool RunFileReader::has(const std::string& p) {
@@ -519,7 +539,8 @@ std::string RunFileReader::attr_string(const std::string& obj, const std::string
 std::vector<std::string> RunFileReader::attr_names(const std::string& obj) {
     std::vector<std::string> names;
     H5::Group g = file_.openGroup(obj);
-    for (int k = 0; k < g.getNumAttrs(); ++k) names.push_back(g.openAttribute(std::uint32_t(k)).getName());
+    for (int k = 0; k < g.getNumAttrs(); ++k)
+        names.push_back(g.openAttribute(std::uint32_t(k)).getName());
     return names;
 }
 

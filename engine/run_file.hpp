@@ -28,7 +28,7 @@ class Statistics;
 inline constexpr const char* kRunSchema = "bedload-run/1";
 
 class RunFileWriter {
-public:
+  public:
     // Creates `final_path` + ".part" at once, so an unwritable path fails before the run.
     explicit RunFileWriter(const std::string& final_path);
     ~RunFileWriter();
@@ -37,8 +37,8 @@ public:
 
     void begin(const Scene& effective, std::size_t n, std::optional<double> length,
                const Prerun* prerun, const Derived& derived);
-    void frame(double t, const ParticleArrays& s);       // buffered
-    void events(const std::vector<Event>& step_events);  // buffered, filtered
+    void frame(double t, const ParticleArrays& s);             // buffered
+    void events(const std::vector<Event>& step_events);        // buffered, filtered
     void block(const Statistics& stats, std::uint64_t steps);  // writes buffers and flushes
     void set_failure(const std::string& message) { failure_ = message; }
     // Final statistics, counts, checks and timings; renames to the final path if complete.
@@ -46,7 +46,7 @@ public:
 
     const std::string& part_path() const { return part_path_; }
 
-private:
+  private:
     struct Impl;
     std::unique_ptr<Impl> impl_;
     std::string final_path_, part_path_;
@@ -54,9 +54,9 @@ private:
 };
 
 struct Trajectories {
-    std::vector<double> t;          // [F]
-    std::vector<int> particles;     // [M] ids
-    std::vector<double> x, y, u, v; // [F * M], row-major by frame
+    std::vector<double> t;           // [F]
+    std::vector<int> particles;      // [M] ids
+    std::vector<double> x, y, u, v;  // [F * M], row-major by frame
     std::size_t frames() const { return t.size(); }
     std::size_t count() const { return particles.size(); }
 };
@@ -70,7 +70,7 @@ struct EventLog {
 
 // Reads run files, complete or not; throws InputError with a one-line reason.
 class RunFileReader {
-public:
+  public:
     explicit RunFileReader(const std::string& path);
 
     const std::string& path() const { return path_; }
@@ -93,7 +93,7 @@ public:
     Trajectories trajectories(double t0 = -1e300, double t1 = 1e300);
     EventLog events();
 
-private:
+  private:
     std::string path_;
     H5::H5File file_;
 };
