@@ -53,6 +53,7 @@ void register_run(CLI::App& app) {
         if (opts->threads > 0) omp_set_num_threads(opts->threads);
 #endif
         RunFileWriter writer(opts->output);  // fails here, before the run, if unwritable
+        writer.watch_interrupt(&g_interrupt);
         std::signal(SIGINT, on_signal);
         std::signal(SIGTERM, on_signal);
         ProgressBar bar("run " + scene.name);

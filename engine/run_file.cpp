@@ -38,31 +38,26 @@ H5::StrType string_type() {
     return t;
 }
 
+// A scalar attribute is created once and afterwards overwritten in place: removing and
+// re-creating it at every block would reallocate object-header space each time.
+H5::Attribute scalar_attr(H5::H5Object& obj, const std::string& name, const H5::DataType& type) {
+    if (obj.attrExists(name)) return obj.openAttribute(name);
+    return obj.createAttribute(name, type, H5::DataSpace(H5S_SCALAR));
+}
 void set_attr(H5::H5Object& obj, const std::string& name, const std::string& value) {
-    if (obj.attrExists(name)) obj.removeAttr(name);
     const H5::StrType t = string_type();
-    H5::Attribute a = obj.createAttribute(name, t, H5::DataSpace(H5S_SCALAR));
     const char* c = value.c_str();
-    a.write(t, &c);
+    scalar_attr(obj, name, t).write(t, &c);
 }
 void set_attr(H5::H5Object& obj, const std::string& name, double value) {
-    if (obj.attrExists(name)) obj.removeAttr(name);
-    H5::Attribute a =
-        obj.createAttribute(name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(H5S_SCALAR));
-    a.write(H5::PredType::NATIVE_DOUBLE, &value);
+    scalar_attr(obj, name, H5::PredType::NATIVE_DOUBLE).write(H5::PredType::NATIVE_DOUBLE, &value);
 }
 void set_attr_int(H5::H5Object& obj, const std::string& name, std::int64_t value) {
-    if (obj.attrExists(name)) obj.removeAttr(name);
-    H5::Attribute a =
-        obj.createAttribute(name, H5::PredType::NATIVE_INT64, H5::DataSpace(H5S_SCALAR));
-    a.write(H5::PredType::NATIVE_INT64, &value);
+    scalar_attr(obj, name, H5::PredType::NATIVE_INT64).write(H5::PredType::NATIVE_INT64, &value);
 }
 void set_attr_flag(H5::H5Object& obj, const std::string& name, bool value) {
-    if (obj.attrExists(name)) obj.removeAttr(name);
     const std::uint8_t v = value ? 1 : 0;
-    H5::Attribute a =
-        obj.createAttribute(name, H5::PredType::NATIVE_UINT8, H5::DataSpace(H5S_SCALAR));
-    a.write(H5::PredType::NATIVE_UINT8, &v);
+    scalar_attr(obj, name, H5::PredType::NATIVE_UINT8).write(H5::PredType::NATIVE_UINT8, &v);
 }
 
 // A fixed-size 1-D double dataset, created once and overwritten at each block.
@@ -85,13 +80,13 @@ class Series {
   public:
     Series() = default;
     Series(H5::Group& g, const std::string& name, const H5::PredType& file_type, hsize_t width,
-           const std::string& units, hsize_t chunk_rows = 0) {
+           const std::string& units, hsize_t max_rows = 256) {
         width_ = width;
         const int rank = width == 0 ? 1 : 2;
         hsize_t dims[2] = {0, width}, maxdims[2] = {H5S_UNLIMITED, width};
-        if (chunk_rows == 0)
-            chunk_rows =
-                std::max<hsize_t>(1, std::min<hsize_t>(4096, 65536 / std::max<hsize_t>(width, 1)));
+        // At most 4096 rows and 64 Ki values per chunk; `max_rows` caps that further.
+        const hsize_t chunk_rows = std::max<hsize_t>(
+            1, std::min<hsize_t>({4096, 65536 / std::max<hsize_t>(width, 1), max_rows}));
         hsize_t chunk[2] = {chunk_rows, std::max<hsize_t>(1, std::min<hsize_t>(width, 65536))};
         H5::DSetCreatPropList p = dataset_plist();
         p.setChunk(rank, chunk);
@@ -250,12 +245,19 @@ RunFileWriter::RunFileWriter(const std::string& final_path)
     if (!dir.empty() && !fs::is_directory(dir))
         throw InputError(fmt::format("{}: cannot write the run file: directory '{}' does not exist",
                                      final_path, dir.string()));
+    if (fs::exists(final_path) && !fs::is_regular_file(final_path))
+        throw InputError(
+            fmt::format("{}: exists and is not a regular file; not replacing it", final_path));
     std::error_code ec;
     fs::remove(final_path, ec);  // never leave an old result under the target name
     H5::Exception::dontPrint();
     try {
         H5::FileCreatPropList fcpl;
         H5Pset_obj_track_times(fcpl.getId(), false);
+        // Freed file space is never reused: a compressed chunk rewritten at a block moves,
+        // and reusing its old place would overwrite what the last flush points to, so a
+        // run killed during a flush would leave a .part with unreadable chunks.
+        H5Pset_file_space_strategy(fcpl.getId(), H5F_FSPACE_STRATEGY_NONE, false, 1);
         impl_->file = H5::H5File(part_path_, H5F_ACC_TRUNC, fcpl);
     } catch (const H5::Exception&) {
         throw InputError(
@@ -270,6 +272,12 @@ RunFileWriter::RunFileWriter(const std::string& final_path)
 
 RunFileWriter::~RunFileWriter() {
     try {
+        if (!finished_) {  // the run stopped before finish(): say why in the .part
+            const bool interrupted = interrupt_ && interrupt_->load();
+            set_attr(impl_->file, "status", std::string(interrupted ? "interrupted" : "failed"));
+            if (!interrupted && !failure_.empty()) set_attr(impl_->file, "failure", failure_);
+            impl_->file.flush(H5F_SCOPE_GLOBAL);
+        }
         impl_->file.close();
     } catch (...) {
     }
@@ -322,11 +330,16 @@ void RunFileWriter::begin(const Scene& sc, std::size_t n, std::optional<double> 
     m.traj = make_group(m.file, "trajectories");
     const hsize_t w = m.subset.size();
     const auto& ft = m.float32 ? H5::PredType::NATIVE_FLOAT : H5::PredType::NATIVE_DOUBLE;
-    m.t = Series(m.traj, "t", H5::PredType::NATIVE_DOUBLE, 0, "s");
-    m.x = Series(m.traj, "x", ft, w, "m");
-    m.y = Series(m.traj, "y", ft, w, "m");
-    m.u = Series(m.traj, "u", ft, w, "m/s");
-    m.v = Series(m.traj, "v", ft, w, "m/s");
+    // One block's frames per chunk at most: each flush then completes its chunks instead
+    // of rewriting a partial one (a rewritten compressed chunk moves, and freed space is
+    // not reused, so partial rewrites would grow the file).
+    const hsize_t block_frames = std::max<hsize_t>(
+        1, hsize_t(std::llround(sc.run.block / sc.numerics.dt)) / hsize_t(sc.run.output_stride));
+    m.t = Series(m.traj, "t", H5::PredType::NATIVE_DOUBLE, 0, "s", block_frames);
+    m.x = Series(m.traj, "x", ft, w, "m", block_frames);
+    m.y = Series(m.traj, "y", ft, w, "m", block_frames);
+    m.u = Series(m.traj, "u", ft, w, "m/s", block_frames);
+    m.v = Series(m.traj, "v", ft, w, "m/s", block_frames);
     set_attr(m.x.dataset(), "L_m", length ? *length : std::nan(""));
     set_attr(m.x.dataset(), "wrapped", std::string(length ? "x in [0, L)" : "not wrapped"));
     {
@@ -351,13 +364,14 @@ void RunFileWriter::begin(const Scene& sc, std::size_t n, std::optional<double> 
     m.hops = make_group(m.stats, "hops");
     Statistics probe(sc, 1.0, 1, 1.0);
     const hsize_t bins = probe.bins();
-    m.blk_pdf = Series(m.blocks, "existence_pdf", H5::PredType::NATIVE_DOUBLE, bins, "", 16);
-    m.blk_u = Series(m.blocks, "u_over_ustar", H5::PredType::NATIVE_DOUBLE, bins, "", 16);
-    m.blk_mean_u = Series(m.blocks, "mean_u", H5::PredType::NATIVE_DOUBLE, 0, "m/s", 64);
+    // One row per block and one row per chunk: a chunk is written once, never rewritten.
+    m.blk_pdf = Series(m.blocks, "existence_pdf", H5::PredType::NATIVE_DOUBLE, bins, "", 1);
+    m.blk_u = Series(m.blocks, "u_over_ustar", H5::PredType::NATIVE_DOUBLE, bins, "", 1);
+    m.blk_mean_u = Series(m.blocks, "mean_u", H5::PredType::NATIVE_DOUBLE, 0, "m/s", 1);
     m.blk_transport =
-        Series(m.blocks, "transport_rate", H5::PredType::NATIVE_DOUBLE, 0, "m^2/s", 64);
+        Series(m.blocks, "transport_rate", H5::PredType::NATIVE_DOUBLE, 0, "m^2/s", 1);
     m.blk_collisions =
-        Series(m.blocks, "collisions_per_second", H5::PredType::NATIVE_DOUBLE, 0, "1/s", 64);
+        Series(m.blocks, "collisions_per_second", H5::PredType::NATIVE_DOUBLE, 0, "1/s", 1);
     m.hop_h = Series(m.hops, "height_over_d", H5::PredType::NATIVE_DOUBLE, 0, "");
     m.hop_l = Series(m.hops, "length_over_d", H5::PredType::NATIVE_DOUBLE, 0, "");
     m.hop_d = Series(m.hops, "duration_s", H5::PredType::NATIVE_DOUBLE, 0, "s");
@@ -470,13 +484,16 @@ void RunFileWriter::finish(const RunOutcome& o, const Statistics& stats) {
     set_attr(timing, "statistics_s", o.times.statistics);
     set_attr(timing, "output_s", o.times.output);
 
-    const std::string status =
-        o.complete ? "complete" : (failure_.empty() ? "interrupted" : "failed");
+    const bool interrupted = !o.complete && interrupt_ && interrupt_->load();
+    const std::string status = o.complete                        ? "complete"
+                               : interrupted || failure_.empty() ? "interrupted"
+                                                                 : "failed";
     set_attr(m.file, "status", status);
-    if (!failure_.empty()) set_attr(m.file, "failure", failure_);
+    if (status == "failed") set_attr(m.file, "failure", failure_);
     set_attr_flag(m.file, "complete", o.complete);
     m.file.flush(H5F_SCOPE_GLOBAL);
     m.file.close();
+    finished_ = true;
     if (o.complete) std::filesystem::rename(part_path_, final_path_);
 }
 

@@ -3,6 +3,7 @@
 #pragma once
 #include <H5Cpp.h>
 
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -41,6 +42,9 @@ class RunFileWriter {
     void events(const std::vector<Event>& step_events);        // buffered, filtered
     void block(const Statistics& stats, std::uint64_t steps);  // writes buffers and flushes
     void set_failure(const std::string& message) { failure_ = message; }
+    // The flag the signal handler sets. A run that stops while it is set is marked
+    // `interrupted` (not `failed`), also when it stops before finish() (in the pre-run).
+    void watch_interrupt(const std::atomic<bool>* flag) { interrupt_ = flag; }
     // Final statistics, counts, checks and timings; renames to the final path if complete.
     void finish(const RunOutcome& outcome, const Statistics& stats);
 
@@ -51,6 +55,8 @@ class RunFileWriter {
     std::unique_ptr<Impl> impl_;
     std::string final_path_, part_path_;
     std::string failure_;
+    const std::atomic<bool>* interrupt_ = nullptr;
+    bool finished_ = false;
 };
 
 struct Trajectories {
