@@ -140,9 +140,12 @@ inline Result run_program(const std::vector<std::string>& argv) {
 }
 
 // Runs `bedload ARGS...`.
-inline Result bedload(std::vector<std::string> args) {
-    args.insert(args.begin(), kBinary);
-    return run_program(args);
+inline Result cli(const std::vector<std::string>& args) {
+    std::vector<std::string> argv;
+    argv.reserve(args.size() + 1);
+    argv.push_back(kBinary);
+    for (const auto& a : args) argv.push_back(a);
+    return run_program(argv);
 }
 
 inline std::string describe(const Result& r) {
