@@ -118,6 +118,24 @@ class Series {
     hsize_t width_ = 0, rows_ = 0;
 };
 
+// Rows per trajectory chunk. A flush at a block end leaves the last chunk partly
+// filled; the next flush rewrites it, compressed, at a new place (freed space is not
+// reused), so those rows are stored twice. With a chunk that divides a block's frames,
+// every block ends at the same place in a chunk: pick the divisor that leaves the
+// fewest rows behind (usually one, the frame at t = 0), and the larger on a tie.
+hsize_t trajectory_chunk_rows(const Scene& sc, hsize_t width) {
+    const hsize_t cap = std::min<hsize_t>(4096, 65536 / std::max<hsize_t>(width, 1));
+    const auto steps = [&](double t) { return hsize_t(std::llround(t / sc.numerics.dt)); };
+    const hsize_t stride = hsize_t(sc.run.output_stride),
+                  block = std::max<hsize_t>(1, steps(sc.run.block));
+    if (block % stride != 0) return std::min<hsize_t>(cap, 256);
+    const hsize_t frames = block / stride, first = steps(sc.run.spin_up) / stride + 1;
+    hsize_t best = std::min(cap, frames), left = first % best;
+    for (hsize_t c = std::min<hsize_t>(64, frames); c <= std::min(cap, frames); ++c)
+        if (frames % c == 0 && first % c <= left) best = c, left = first % c;
+    return best;
+}
+
 std::vector<double> optional_to_nan(const std::vector<std::optional<double>>& v) {
     std::vector<double> out(v.size());
     for (std::size_t k = 0; k < v.size(); ++k) out[k] = v[k] ? *v[k] : std::nan("");
@@ -330,16 +348,12 @@ void RunFileWriter::begin(const Scene& sc, std::size_t n, std::optional<double> 
     m.traj = make_group(m.file, "trajectories");
     const hsize_t w = m.subset.size();
     const auto& ft = m.float32 ? H5::PredType::NATIVE_FLOAT : H5::PredType::NATIVE_DOUBLE;
-    // One block's frames per chunk at most: each flush then completes its chunks instead
-    // of rewriting a partial one (a rewritten compressed chunk moves, and freed space is
-    // not reused, so partial rewrites would grow the file).
-    const hsize_t block_frames = std::max<hsize_t>(
-        1, hsize_t(std::llround(sc.run.block / sc.numerics.dt)) / hsize_t(sc.run.output_stride));
-    m.t = Series(m.traj, "t", H5::PredType::NATIVE_DOUBLE, 0, "s", block_frames);
-    m.x = Series(m.traj, "x", ft, w, "m", block_frames);
-    m.y = Series(m.traj, "y", ft, w, "m", block_frames);
-    m.u = Series(m.traj, "u", ft, w, "m/s", block_frames);
-    m.v = Series(m.traj, "v", ft, w, "m/s", block_frames);
+    const hsize_t rows = trajectory_chunk_rows(sc, w);
+    m.t = Series(m.traj, "t", H5::PredType::NATIVE_DOUBLE, 0, "s", rows);
+    m.x = Series(m.traj, "x", ft, w, "m", rows);
+    m.y = Series(m.traj, "y", ft, w, "m", rows);
+    m.u = Series(m.traj, "u", ft, w, "m/s", rows);
+    m.v = Series(m.traj, "v", ft, w, "m/s", rows);
     set_attr(m.x.dataset(), "L_m", length ? *length : std::nan(""));
     set_attr(m.x.dataset(), "wrapped", std::string(length ? "x in [0, L)" : "not wrapped"));
     {
