@@ -261,8 +261,9 @@ RunFileWriter::RunFileWriter(const std::string& final_path)
     namespace fs = std::filesystem;
     const fs::path dir = fs::path(final_path).parent_path();
     if (!dir.empty() && !fs::is_directory(dir))
-        throw InputError(fmt::format("{}: cannot write the run file: directory '{}' does not exist",
-                                     final_path, dir.string()));
+        throw InputError(fmt::format("{}: cannot write the run file: '{}' {}", final_path,
+                                     dir.string(),
+                                     fs::exists(dir) ? "is not a directory" : "does not exist"));
     if (fs::exists(final_path) && !fs::is_regular_file(final_path))
         throw InputError(
             fmt::format("{}: exists and is not a regular file; not replacing it", final_path));

@@ -177,6 +177,18 @@ TEST(CliBadInput, FailureInsideTheRunRemovesThePart) {
                     "cannot place 1000 particles", dir, "placement");
 }
 
+TEST(CliHelp, EverySubcommandHasHelp) {
+    for (const std::string sub : {"run", "validate", "inspect"}) {
+        const Result r = cli({sub, "--help"});
+        EXPECT_EQ(r.exit_code, 0) << sub << "\n" << describe(r);
+        EXPECT_NE(r.out.find("Usage:"), std::string::npos) << sub << "\n" << r.out;
+    }
+    const Result top = cli({"--help"});
+    EXPECT_EQ(top.exit_code, 0);
+    for (const char* sub : {"run", "validate", "inspect"})
+        EXPECT_NE(top.out.find(sub), std::string::npos) << top.out;
+}
+
 // ---- unwritable output ----
 
 TEST(CliOutput, UnwritablePathFailsBeforeTheRunStarts) {
@@ -184,8 +196,9 @@ TEST(CliOutput, UnwritablePathFailsBeforeTheRunStarts) {
     write_text(dir / "plain-file", "x");
     fs::create_directory(dir / "a-directory");
     const std::vector<std::pair<std::string, std::string>> targets = {
-        {dir / "missing-dir/run.h5", "directory"},
-        {dir / "plain-file/run.h5", "directory"},
+        {dir / "missing-dir/run.h5",
+         fmt::format("cannot write the run file: '{}' does not exist", dir / "missing-dir")},
+        {dir / "plain-file/run.h5", fmt::format("'{}' is not a directory", dir / "plain-file")},
         {"/proc/bedload-test-run.h5", "cannot write the run file"},
         {dir / "a-directory", "not a regular file"},
     };
