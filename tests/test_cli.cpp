@@ -20,10 +20,11 @@ using namespace std::chrono_literals;
 
 namespace {
 
-// Short runs: 20 s simulated in 4 blocks of 5 s, which cannot converge (min_blocks 5).
+// Short runs: 20 s simulated, 1 s of spin-up and 3 blocks of 5 s; they cannot converge
+// (min_blocks 5).
 const std::vector<std::string> kShortSingle = {"--set",       "run.t_end=20", "--set",
                                                "run.block=5", "--set",        "run.spin_up=1"};
-// A short group run with a short pre-run: 8 particles, 6 s in 3 blocks.
+// A short group run after a 40 s pre-run: 6 s, 2 blocks of 2 s, cannot converge.
 const std::vector<std::string> kShortGroup = {
     "--set", "run.t_end=6",         "--set", "run.block=2",     "--set", "run.spin_up=0.5",
     "--set", "run.prerun_t_end=40", "--set", "run.min_blocks=5"};
@@ -546,7 +547,7 @@ TEST(CliInspect, SingleRunFillsEveryContractKey) {
               json::array({"drag", "added_mass", "gravity", "bed_rebound", "stopping"}));
     EXPECT_EQ(j["t_end_s"], 20.0);
     EXPECT_EQ(j["steps"], 10000);
-    EXPECT_EQ(j["converged"], false);  // 4 blocks < run.min_blocks
+    EXPECT_EQ(j["converged"], false);  // 3 blocks < run.min_blocks
     EXPECT_EQ(j["counts"]["particle_collisions"], 0);
     EXPECT_EQ(j["checks"]["max_overlap_over_d"], 0.0);
 }

@@ -17,7 +17,7 @@ using json = nlohmann::json;
 
 namespace {
 
-// A single-particle run of 20 s (4 blocks of 5 s): 2001 frames of one particle.
+// A single-particle run of 20 s (3 blocks of 5 s after 1 s): 2001 frames of one particle.
 std::string make_run(const TempDir& dir) {
     const std::string out = dir / "run.h5";
     const Result r = cli({"run", config("table1_single.yaml"), "-o", out, "--set", "run.t_end=20",
