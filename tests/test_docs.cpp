@@ -50,12 +50,12 @@ std::map<std::string, std::string> emitted_keys(const Scene& s) {
 }
 
 // The keys engine/scene.cpp's parser reads: `top.<reader>("key")` at the top level,
+// (any reader: number, choice<...>, number_list, present...),
 // `f.<reader>("key")` inside the section of the last `top.child("section")`, and
 // `p.<reader>("key")` inside an item of `particles.initial`.
 std::set<std::string> parsed_keys() {
     const std::string src = test::read_text((test::kSource / "engine" / "scene.cpp").string());
-    const std::regex call(
-        R"re(\b(top|f|p)\.(child|number|optional_number|number_or_auto|integer|integer_or_auto|flag|text|choice|integer_list|present)(<\w+>)?\(\s*"(\w+)")re");
+    const std::regex call(R"re(\b(top|f|p)\.(\w+)(<\w+>)?\(\s*"(\w+)")re");
     std::set<std::string> keys;
     std::string section;
     for (auto it = std::sregex_iterator(src.begin(), src.end(), call); it != std::sregex_iterator();

@@ -40,7 +40,7 @@ sediment: {diameter: 0.0041234567890123456, specific_gravity: 2.6500000000000004
 flow: {u_star: 0.30000000000000004, tau_star: 0.17, depth: 0.06, slope: 0.021,
        mean_velocity: 1.4, log_origin_d: -0.2, roughness_d: 1.5, kappa: 0.41}
 bed: {model: uniform, spacing_d: 1.1, jitter_d: 0.05, e: 0.7, f: 0.6,
-      stop_protrusion_d: 0.12, alpha_max_deg: 25.5}
+      stop_protrusion_d: 0.12, alpha_max_deg: 25.5, alpha_sequence_deg: [10.5, -3, 0.1]}
 particles:
   count: 2
   e_p: 0.85
@@ -53,15 +53,16 @@ particles:
     - {x: 0.01, y: 0.0025, u: 0.5, v: 0.1}
     - {x: 0.03, y: 0.004, u: 0.25, v: -0.05}
 domain: {length: 0.25, initial_length: 0.3}
-effects: [drag, gravity, bed_rebound, particle_collisions, periodic_x, lift]
+effects: [drag, gravity, bed_rebound, particle_collisions, periodic_x, lift, turbulence]
 numerics: {integrator: heun, dt: 0.001, collision_timing: ordered,
-           max_contacts_per_particle: 32}
+           max_contacts_per_particle: 32, rtol: 1.0e-6, atol: 1.0e-9}
 run: {t_end: 50.5, spin_up: 2.5, block: 5.5, convergence_tol: 0.02, min_blocks: 4,
       seed: 4611686018427387904, output_stride: 3, prerun_t_end: 100.5}
 stats: {bin_width_d: 0.5, max_height_d: 15}
 output: {trajectories: false, t_start: 1.5, t_stop: 40.5, particles: [1], float32: true,
          events: false, events_t_start: 2.5, events_t_stop: 30.5, events_particles: [0, 1]}
 lift: {coefficient: 0.3}
+turbulence: {intensity_u: 2.0, intensity_v: 1.1, timescale: 0.05}
 render: {frames: 12, interval: 0.03, start: 10.5, width: 640, height: 200, color_by: id,
          arrows: true, trails: 4, fps: 25, movie_start: 5.5, movie_stop: 9.5,
          movie_width: 800, movie_height: 240}
@@ -305,8 +306,11 @@ TEST(SceneRange, OutOfRangeNamesTheKeyAndItsAllowedRange) {
         {"numerics.integrator=rk5",
          "unknown integrator 'rk5' for 'numerics.integrator'; allowed: euler, heun, rk4"},
         {"bed.model=geometrik",
-         "unknown model 'geometrik' for 'bed.model'; allowed: geometric, uniform (did you mean "
-         "'geometric'?)"},
+         "unknown model 'geometrik' for 'bed.model'; allowed: geometric, uniform, sequence (did "
+         "you mean 'geometric'?)"},
+        {"bed.alpha_sequence_deg=[10, 90]",
+         "'bed.alpha_sequence_deg' = 90 is out of range; "
+         "allowed: (-90, 90)"},
         {"effects=[drag, wind]", "unknown effect 'wind'"},
         {"effects=[drag, drag]", "effect 'drag' is listed twice"},
     };
@@ -353,6 +357,11 @@ TEST(SceneCombination, OtherImpossibleCombinations) {
                   .find("'particle_collisions' needs mode: group"),
               std::string::npos);
     EXPECT_NE(load_error("effects: [gravity, lift]\n").find("'lift' needs 'drag'"),
+              std::string::npos);
+    EXPECT_NE(load_error("effects: [gravity, turbulence]\n").find("'turbulence' needs 'drag'"),
+              std::string::npos);
+    EXPECT_NE(load_error("bed: {model: sequence}\n")
+                  .find("bed.model: sequence needs a non-empty 'bed.alpha_sequence_deg'"),
               std::string::npos);
     // MPM predicts no transport at tau* <= 0.047, so `count: auto` cannot work.
     const std::string group = test::read_text(config("table1_group.yaml"));
