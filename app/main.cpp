@@ -16,8 +16,16 @@ int main(int argc, char** argv) {
     bedload::app::register_inspect(app);
     try {
         app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
+    } catch (const CLI::CallForHelp& e) {
         return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        // One line, like every other failure.
+        fmt::print(stderr, "bedload: {} (see bedload --help)\n", e.what());
+        return 2;
     } catch (const std::exception& e) {
         fmt::print(stderr, "bedload: {}\n", e.what());
         return 1;

@@ -95,7 +95,9 @@ inline int integrate_rk45(const Accel& accel, const Rk45Control& c, double fu, d
     if (!(h > 0.0) || h > dt) h = dt;
     while (t < dt) {
         if (++substeps > c.max_substeps)
-            throw std::runtime_error("rk45 needed more substeps than numerics.max_substeps allows");
+            throw std::runtime_error(
+                "rk45 needed more than 100000 substeps in one step; loosen numerics.rtol or "
+                "numerics.atol, or reduce numerics.dt");
         const bool last = t + h >= dt * (1 - 1e-12);
         const double hs = last ? dt - t : h;
         // Stages on the state (x, y, u, v) with derivative (u, v, ax, ay).

@@ -160,7 +160,7 @@ Scene resolve_scene(const Scene& scene, std::optional<Prerun>& prerun, const Run
     }
     prerun = run_prerun(scene, control);
     if (!(prerun->mean_u > 0.0) || prerun->samples.empty())
-        throw std::runtime_error(
+        throw InputError(
             fmt::format("the single-particle pre-run did not saltate (mean velocity {:.3g} m/s "
                         "after {:.3g} s); "
                         "the particle count from MPM needs a moving particle",
@@ -318,6 +318,9 @@ RunOutcome simulate(const Scene& scene, RunFileWriter* writer, const RunControl&
             if (control.progress && done % 500 == 0)
                 control.progress(double(done) / double(plan.total));
         }
+    } catch (const Interrupted&) {
+        finish(false);  // status: interrupted
+        throw;
     } catch (const std::exception& e) {
         if (writer) writer->set_failure(e.what());
         finish(false);
