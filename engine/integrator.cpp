@@ -36,7 +36,7 @@ struct Kernel {
         double* __restrict ue = s.u_end.data();
         double* __restrict ve = s.v_end.data();
         double* __restrict h = s.substep.data();
-#pragma omp parallel for schedule(static) if (n > 4096)
+#pragma omp parallel for schedule(static) if (n > 32768)
         for (std::size_t i = 0; i < n; ++i) {
             double xi = x[i], yi = y[i], ui = u[i], vi = v[i];
             double fui = 0.0, fvi = 0.0;
