@@ -13,6 +13,9 @@ int main(int argc, char** argv) {
     bedload::app::register_run(app);
     bedload::app::register_validate(app);
     bedload::app::register_inspect(app);
+#ifdef BEDLOAD_HAS_render
+    bedload::app::register_render(app);
+#endif
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

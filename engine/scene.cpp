@@ -525,6 +525,8 @@ Scene parse(const YAML::Node& root, const Context& ctx) {
         s.render.movie_stop = f.number_or_auto("movie_stop", std::nullopt, non_negative());
         s.render.movie_width = int(f.integer("movie_width", s.render.movie_width, 16, 16384));
         s.render.movie_height = int(f.integer("movie_height", s.render.movie_height, 16, 16384));
+        s.render.movie_speed = f.number("movie_speed", s.render.movie_speed, positive());
+        s.render.speed_max_ustar = f.number_or_auto("speed_max_ustar", std::nullopt, positive());
         f.finish();
     }
     top.finish();
@@ -744,6 +746,8 @@ std::string emit_scene(const Scene& s) {
     emit_optional(out, "movie_stop", s.render.movie_stop, "auto");
     out << YAML::Key << "movie_width" << YAML::Value << s.render.movie_width;
     out << YAML::Key << "movie_height" << YAML::Value << s.render.movie_height;
+    out << YAML::Key << "movie_speed" << YAML::Value << num(s.render.movie_speed);
+    emit_optional(out, "speed_max_ustar", s.render.speed_max_ustar, "auto");
     out << YAML::EndMap;
 
     out << YAML::EndMap;

@@ -157,6 +157,8 @@ struct Scene {
         std::optional<double> movie_start, movie_stop;
         int movie_width = 1280;
         int movie_height = 320;
+        double movie_speed = 0.25;              // simulated seconds per second of video
+        std::optional<double> speed_max_ustar;  // top of the speed colour scale; nullopt = auto
         bool operator==(const Render&) const = default;
     } render;
 

@@ -1,0 +1,133 @@
+#include "render/run_data.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace bedload::render {
+
+RunData::RunData(const std::string& path, const std::vector<std::string>& overrides) : path_(path) {
+    try {
+        load(overrides);
+    } catch (const H5::Exception& e) {
+        throw InputError(fmt::format("{}: unreadable run file ({})", path, e.getDetailMsg()));
+    }
+}
+
+void RunData::load(const std::vector<std::string>& overrides) {
+    const std::string& path = path_;
+    reader_ = std::make_unique<RunFileReader>(path);
+    RunFileReader& r = *reader_;
+    scene_ = load_scene_text(r.scene_yaml(), path + ":/scene", overrides);
+    if (!r.has("/trajectories/t") || !r.has("/trajectories/x"))
+        throw InputError(
+            fmt::format("{}: the run file stores no trajectories (output.trajectories)", path));
+    t_ = r.doubles("/trajectories/t");
+    for (auto id : r.integers("/trajectories/particles")) ids_.push_back(int(id));
+    if (t_.empty() || ids_.empty())
+        throw InputError(fmt::format("{}: the run file stores no frames", path));
+    const auto shape = r.shape("/trajectories/x");
+    if (shape.size() != 2 || shape[0] < t_.size() || shape[1] != ids_.size())
+        throw InputError(fmt::format("{}: /trajectories/x has an unexpected shape", path));
+    stride_ = t_.size() > 1 ? (t_.back() - t_.front()) / double(t_.size() - 1) : 0.0;
+    n_ = r.has_attr("/run", "N") ? std::size_t(r.attr_int("/run", "N")) : ids_.size();
+    const double L =
+        r.has_attr("/trajectories/x", "L_m") ? r.attr_double("/trajectories/x", "L_m") : NAN;
+    periodic_ = scene_.effects.periodic_x && std::isfinite(L) && L > 0;
+    length_ = periodic_ ? L : 0.0;
+
+    const EventLog log = r.events();
+    for (std::size_t k = 0; k < log.size(); ++k)
+        if (log.kind[k] == std::uint8_t(EventKind::particle_collision))
+            collisions_.push_back({log.t[k], log.x[k], log.y[k], log.i[k], log.j[k]});
+    std::stable_sort(collisions_.begin(), collisions_.end(),
+                     [](const Collision& a, const Collision& b) { return a.t < b.t; });
+}
+
+std::size_t RunData::frame_at_or_before(double t) const {
+    const auto it = std::upper_bound(t_.begin(), t_.end(), t + 1e-9 * std::max(1.0, std::abs(t)));
+    return it == t_.begin() ? 0 : std::size_t(it - t_.begin()) - 1;
+}
+
+std::size_t RunData::nearest_frame(double t) const {
+    const std::size_t k = frame_at_or_before(t);
+    if (k + 1 < t_.size() && std::abs(t_[k + 1] - t) < std::abs(t - t_[k])) return k + 1;
+    return k;
+}
+
+bool RunData::covers(double t) const {
+    const double tol = 0.5 * stride_ + 1e-9 * std::max(1.0, std::abs(t));
+    return t >= t_.front() - tol && t <= t_.back() + tol;
+}
+
+void RunData::read_columns(std::size_t first, std::size_t count,
+                           const std::vector<std::vector<double>*>& into,
+                           const std::vector<const char*>& names) {
+    try {
+        read_hyperslabs(first, count, into, names);
+    } catch (const H5::Exception& e) {
+        throw InputError(
+            fmt::format("{}: cannot read the trajectories ({})", path_, e.getDetailMsg()));
+    }
+}
+
+void RunData::read_hyperslabs(std::size_t first, std::size_t count,
+                              const std::vector<std::vector<double>*>& into,
+                              const std::vector<const char*>& names) {
+    const hsize_t m = ids_.size();
+    for (std::size_t c = 0; c < names.size(); ++c) {
+        H5::DataSet ds = reader_->file().openDataSet(std::string("/trajectories/") + names[c]);
+        H5::DataSpace fs = ds.getSpace();
+        hsize_t start[2] = {first, 0}, size[2] = {count, m};
+        fs.selectHyperslab(H5S_SELECT_SET, size, start);
+        H5::DataSpace ms(2, size);
+        into[c]->resize(count * m);
+        if (count) ds.read(into[c]->data(), H5::PredType::NATIVE_DOUBLE, ms, fs);
+    }
+}
+
+FrameBlock RunData::read(std::size_t first, std::size_t count) {
+    first = std::min(first, t_.size());
+    count = std::min(count, t_.size() - first);
+    FrameBlock b;
+    b.first = first;
+    b.frames = count;
+    b.m = ids_.size();
+    read_columns(first, count, {&b.x, &b.y, &b.u, &b.v}, {"x", "y", "u", "v"});
+    return b;
+}
+
+RunData::Extent RunData::scan(std::size_t first, std::size_t count) {
+    first = std::min(first, t_.size());
+    count = std::min(count, t_.size() - first);
+    const std::size_t block =
+        std::max<std::size_t>(1, (std::size_t(1) << 20) / std::max<std::size_t>(1, ids_.size()));
+    Extent e;
+    std::vector<double> x, y, u, v;
+    for (std::size_t f = first; f < first + count; f += block) {
+        const std::size_t n = std::min(block, first + count - f);
+        read_columns(f, n, {&x, &y, &u, &v}, {"x", "y", "u", "v"});
+        for (std::size_t k = 0; k < u.size(); ++k) {
+            if (!std::isfinite(x[k]) || !std::isfinite(y[k])) continue;
+            const double s = std::hypot(u[k], v[k]);
+            if (std::isfinite(s)) e.max_speed = std::max(e.max_speed, s);
+            if (!e.any) e.min_x = e.max_x = x[k], e.max_y = y[k];
+            e.any = true;
+            e.max_y = std::max(e.max_y, y[k]);
+            e.min_x = std::min(e.min_x, x[k]);
+            e.max_x = std::max(e.max_x, x[k]);
+        }
+    }
+    return e;
+}
+
+std::pair<std::size_t, std::size_t> RunData::collisions_between(double t0, double t1) const {
+    const auto lo = std::lower_bound(collisions_.begin(), collisions_.end(), t0,
+                                     [](const Collision& c, double t) { return c.t < t; });
+    const auto hi = std::lower_bound(lo, collisions_.end(), t1,
+                                     [](const Collision& c, double t) { return c.t < t; });
+    return {std::size_t(lo - collisions_.begin()), std::size_t(hi - collisions_.begin())};
+}
+
+}  // namespace bedload::render
