@@ -102,7 +102,23 @@ void register_render(CLI::App& app) {
         if (!cli->view.empty()) job.options.view = parse_view(cli->view);
         auto bar = std::make_shared<ProgressBar>("render");
         job.progress = [bar](double f) { bar->update(f); };
-        render::run_render_job(job);
+        try {
+            render::run_render_job(job);
+        } catch (const InputError& e) {
+            // The scene parser names an override "--set render.key"; name the flag given.
+            std::string message = e.what();
+            for (const auto& [flag, value] : cli->keys) {
+                if (value.empty()) continue;
+                std::string key = flag;
+                for (char& c : key)
+                    if (c == '-') c = '_';
+                if (key == "speed_max") key = "speed_max_ustar";
+                const std::string from = "--set render." + key + ":";
+                if (const auto at = message.find(from); at != std::string::npos)
+                    message.replace(at, from.size(), "--" + flag + ":");
+            }
+            throw InputError(message);
+        }
         for (const std::string* out : std::initializer_list<const std::string*>{
                  &job.strip, &job.frame, &job.movie, &job.gif})
             if (!out->empty()) fmt::print("{}\n", *out);

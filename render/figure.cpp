@@ -164,10 +164,15 @@ void draw_plot(Painter& p, const PlotGeometry& g, const Settings& s, const Snaps
         const double per_speed = kArrowLength_d * s.d / (s.speed_max * s.speed_unit);  // m per m/s
         const double w = std::max(1.0, 0.08 * d_px), head = std::max(4.0, 0.4 * d_px);
         for (const auto& pv : snap.particles) {
-            const double ex = pv.x + pv.u * per_speed, ey = pv.y + pv.v * per_speed;
-            if (std::hypot(ex - pv.x, ey - pv.y) * g.scale < 0.5 * head) continue;
-            for (double shift : image_shifts(s, std::min(pv.x, ex), std::max(pv.x, ex)))
-                p.arrow(g.px(pv.x + shift), g.py(pv.y), g.px(ex + shift), g.py(ey), w, head,
+            // From the disk's edge, so that the number stays readable; the tip is at the
+            // centre plus the velocity times the scale.
+            const double len = std::hypot(pv.u, pv.v) * per_speed;
+            if ((len - reach) * g.scale < 0.5 * head) continue;
+            const double ux = pv.u * per_speed / len, uy = pv.v * per_speed / len;
+            const double sx = pv.x + ux * reach, sy = pv.y + uy * reach;
+            const double ex = pv.x + ux * len, ey = pv.y + uy * len;
+            for (double shift : image_shifts(s, std::min(sx, ex), std::max(sx, ex)))
+                p.arrow(g.px(sx + shift), g.py(sy), g.px(ex + shift), g.py(ey), w, head,
                         palette::ink);
         }
     }
@@ -323,16 +328,20 @@ StripLayout layout_strip(Painter& p, const Settings& s, int frames, int width,
     if (s.periodic) text += fmt::format(", L = {:.1f} d, periodic in x", s.length / s.d);
     text += frames > 1 ? fmt::format(") every {} s of simulated time; ", number_text(s.interval))
                        : "); ";
-    text += fmt::format("particles numbered 1\u2013{}, coloured by ", s.particles);
+    text += s.particles == 1
+                ? std::string("the particle, numbered 1, is coloured by ")
+                : fmt::format("particles numbered 1\u2013{}, coloured by ", s.particles);
     text += s.color_by == ColorBy::speed
                 ? (s.speed_name == "u*"
                        ? fmt::format("speed |u| over u* = {}. ", velocity_text(s.u_star))
                        : std::string("speed |u| in m/s. "))
                 : std::string("number. ");
-    text += fmt::format(
-        "Red bursts mark the particle\u2013particle collisions of the run\u2019s event log within "
-        "\u00b1{} s of each frame, and the colliding pair is ringed in red. ",
-        number_text(s.event_window));
+    if (s.show_collisions)
+        text += fmt::format(
+            "Red bursts mark the particle\u2013particle collisions of the run\u2019s event log "
+            "within "
+            "\u00b1{} s of each frame, and the colliding pair is ringed in red. ",
+            number_text(s.event_window));
     if (s.periodic) text += "A particle crossing the periodic boundary is drawn at both ends. ";
     if (s.trails > 0)
         text += fmt::format("Lines trail the last {} stored positions ({} s apart). ", s.trails,
@@ -384,12 +393,14 @@ void draw_strip(Painter& p, const StripLayout& L, const Settings& s,
     else
         x = draw_id_legend(p, s, x, y + 12 * ui, ui, size);
     x += 40 * ui;
-    burst(p, x + 8 * ui, y + 7 * ui, 8 * ui, std::max(1.0, 1.6 * ui), palette::collision);
-    p.ring(x + 30 * ui, y + 7 * ui, 6 * ui, 8.5 * ui, palette::collision);
-    p.text(
-        x + 44 * ui, y + 7 * ui + 0.5 * kCapHeight * size,
-        fmt::format("collision (event log, \u00b1{} s) and its pair", number_text(s.event_window)),
-        Face::regular, size, palette::ink);
+    if (s.show_collisions) {
+        burst(p, x + 8 * ui, y + 7 * ui, 8 * ui, std::max(1.0, 1.6 * ui), palette::collision);
+        p.ring(x + 30 * ui, y + 7 * ui, 6 * ui, 8.5 * ui, palette::collision);
+        p.text(x + 44 * ui, y + 7 * ui + 0.5 * kCapHeight * size,
+               fmt::format("collision (event log, \u00b1{} s) and its pair",
+                           number_text(s.event_window)),
+               Face::regular, size, palette::ink);
+    }
 
     for (std::size_t k = 0; k < L.caption.size(); ++k)
         p.text(m, L.caption_y + 12.5 * ui + k * 17 * ui, L.caption[k], Face::regular, 12.5 * ui,
@@ -448,11 +459,13 @@ void draw_frame(Painter& p, const FrameLayout& L, const Settings& s, const Snaps
         draw_colorbar(p, s, x0, m + 2 * ui, bar_w, 8 * ui, ui, size);
         right = x0 - 22 * ui;
     }
-    const std::string mark = "collision";
-    const double mw = p.text_width(mark, Face::regular, size);
-    p.text(right - mw, m + 10 * ui, mark, Face::regular, size, palette::ink);
-    burst(p, right - mw - 11 * ui, m + 6 * ui, 6.5 * ui, std::max(1.0, 1.3 * ui),
-          palette::collision);
+    if (s.show_collisions) {
+        const std::string mark = "collision";
+        const double mw = p.text_width(mark, Face::regular, size);
+        p.text(right - mw, m + 10 * ui, mark, Face::regular, size, palette::ink);
+        burst(p, right - mw - 11 * ui, m + 6 * ui, 6.5 * ui, std::max(1.0, 1.3 * ui),
+              palette::collision);
+    }
 
     draw_plot(p, L.plot, s, snap, ui);
     draw_ticks(p, L.plot, s, ui);

@@ -46,7 +46,9 @@ struct Settings {
     double interval = 0.02;      // strip: time between frames [s]
     double event_window = 0.01;  // strip and single frames: collisions within +-this [s]
     int time_decimals = 2;
-    bool show_bed = true;  // scenes without bed rebound have no bed to draw
+    bool show_bed = true;         // scenes without bed rebound have no bed to draw
+    bool show_collisions = true;  // scenes with particle collisions
+    bool follow = false;          // unbounded x: each output's view follows the particles
 };
 
 struct ParticleView {

@@ -52,6 +52,7 @@ void Renderer::resolve(const RenderOptions& o) {
     s.time_decimals =
         std::clamp(int(std::ceil(-std::log10(std::min(s.stride, s.interval)) - 1e-6)), 2, 6);
     s.show_bed = scene.effects.bed_rebound;
+    s.show_collisions = scene.effects.particle_collisions;
 
     int top_id = 0;
     for (int id : data_.ids()) top_id = std::max(top_id, id);
@@ -109,13 +110,26 @@ void Renderer::resolve(const RenderOptions& o) {
         s.view_x0 = 0;
         s.view_x1 = s.length;
     } else {
-        // Unbounded x: the range the particles cover, at least 10 d wide.
-        const double mid = 0.5 * (e.min_x + e.max_x);
-        const double half = std::max(0.5 * (e.max_x - e.min_x) + s.d, 5 * s.d);
-        s.view_x0 = mid - half;
-        s.view_x1 = mid + half;
+        s.follow = true;  // unbounded x: each output's view follows the particles
     }
 }
+
+namespace {
+// An unbounded-x view: the particles' range (with their trails) plus 2 d, at least 50 d wide.
+void fit_view(Settings& s, const std::vector<Snapshot>& snaps) {
+    if (!s.follow) return;
+    double lo = 1e300, hi = -1e300;
+    for (const Snapshot& snap : snaps)
+        for (const ParticleView& pv : snap.particles) {
+            lo = std::min(lo, pv.x), hi = std::max(hi, pv.x);
+            for (const auto& [x, y] : pv.trail) lo = std::min(lo, x), hi = std::max(hi, x);
+        }
+    if (lo > hi) lo = hi = 0;
+    const double mid = 0.5 * (lo + hi), half = std::max(0.5 * (hi - lo) + 2 * s.d, 25 * s.d);
+    s.view_x0 = mid - half;
+    s.view_x1 = mid + half;
+}
+}  // namespace
 
 void Renderer::ensure_gl() {
     if (!fonts_) fonts_ = std::make_unique<FontAtlas>();
@@ -264,10 +278,12 @@ Image Renderer::strip(StripLayout* layout_out) {
     const int width = opt_.width * size_scale_;
     const std::optional<int> panel =
         opt_.height ? std::optional<int>(*opt_.height * size_scale_) : std::nullopt;
-    const StripLayout L = layout_strip(p, settings_, int(frames.size()), width, panel);
+    Settings st = settings_;
+    fit_view(st, snaps);
+    const StripLayout L = layout_strip(p, st, int(frames.size()), width, panel);
     list_.width = L.width * ss_;
     list_.height = L.height * ss_;
-    draw_strip(p, L, settings_, snaps);
+    draw_strip(p, L, st, snaps);
     Image img(L.width, L.height);
     canvas_->draw(list_, *fonts_, true, ss_, img);
     if (layout_out) *layout_out = L;
@@ -287,12 +303,14 @@ Image Renderer::frame(double t, FrameLayout* layout_out) {
     const int width = opt_.width * size_scale_;
     const std::optional<int> height =
         opt_.height ? std::optional<int>(*opt_.height * size_scale_) : std::nullopt;
-    const FrameLayout L = layout_frame(settings_, width, height);
+    Settings st = settings_;
+    fit_view(st, {snap});
+    const FrameLayout L = layout_frame(st, width, height);
     list_.clear();
     Painter p(list_, *fonts_, ss_);
     list_.width = L.width * ss_;
     list_.height = L.height * ss_;
-    draw_frame(p, L, settings_, snap);
+    draw_frame(p, L, st, snap);
     Image img(L.width, L.height);
     canvas_->draw(list_, *fonts_, true, ss_, img);
     if (layout_out) *layout_out = L;
@@ -316,12 +334,19 @@ const Image& Renderer::movie_frame(std::size_t k) {
     const std::size_t first = f - std::min<std::size_t>(f, std::size_t(opt_.trails));
     const std::size_t last = std::min(f + 1, data_.times().size() - 1);
     const Snapshot snap = interpolated_snapshot(t, movie_block_for(first, last));
-    const FrameLayout L = layout_frame(settings_, opt_.movie_width, opt_.movie_height);
+    // Unbounded x: the camera follows the particles, without their trails, so that it glides.
+    Settings st = settings_;
+    if (st.follow) {
+        Snapshot centres = snap;
+        for (auto& pv : centres.particles) pv.trail.clear();
+        fit_view(st, {centres});
+    }
+    const FrameLayout L = layout_frame(st, opt_.movie_width, opt_.movie_height);
     list_.clear();
     Painter p(list_, *fonts_, 1);
     list_.width = L.width;
     list_.height = L.height;
-    draw_frame(p, L, settings_, snap);
+    draw_frame(p, L, st, snap);
     if (movie_image_.width != L.width || movie_image_.height != L.height)
         movie_image_ = Image(L.width, L.height);
     canvas_->draw(list_, *fonts_, true, 1, movie_image_);

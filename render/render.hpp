@@ -22,7 +22,7 @@ inline constexpr int kPublicationScale = 3;
 inline constexpr int kPublicationSupersample = 2;
 inline constexpr int kPublicationDpi = 600;
 // The default movie: the last seconds of the run.
-inline constexpr double kDefaultMovieSpan = 2.0;
+inline constexpr double kDefaultMovieSpan = 1.0;
 
 struct RenderOptions {
     std::vector<std::string> overrides;  // "render.key=value", applied to the stored scene
