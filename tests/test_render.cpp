@@ -223,6 +223,24 @@ TEST_F(RenderTest, StraddlingParticleOnBothEdges) {
     EXPECT_EQ(probe(img, g.box.x1 - 0.45 * d_px, y), palette::water);
 }
 
+TEST_F(RenderTest, ViewWindowMapsItsRangeOntoThePlot) {
+    RenderOptions o = by_id();
+    o.view = std::make_pair(0.02, 0.04);  // around particle 0 only
+    Renderer r(still().string(), o);
+    FrameLayout L;
+    const Image img = r.frame(0.1, &L);
+    EXPECT_NEAR(L.plot.px(0.02), L.plot.box.x0, 1e-9);
+    EXPECT_NEAR(L.plot.px(0.04), L.plot.box.x1, 1.0);
+    const double d_px = kD * L.plot.scale;
+    EXPECT_GT(d_px, 100.0);  // five times the whole-domain scale
+    EXPECT_TRUE(near(probe(img, L.plot.px(0.03) - 0.3 * d_px, L.plot.py(0.01)), id_color(0)));
+    // The straddling particle is outside this view: nothing of it at the left edge.
+    EXPECT_EQ(probe(img, L.plot.box.x0 + 2, L.plot.py(0.02)), palette::water);
+    RenderOptions bad;
+    bad.view = std::make_pair(0.05, 0.2);
+    EXPECT_THROW(Renderer(still().string(), bad), InputError);
+}
+
 TEST_F(RenderTest, FrameLettersAreDrawn) {
     RenderOptions o;
     o.overrides = {"render.width=640"};
@@ -347,7 +365,7 @@ TEST_F(RenderTest, GifHasTheExpectedFrames) {
 
 TEST_F(RenderTest, TwoRendersAreByteIdentical) {
     const fs::path a = out("a.png"), b = out("b.png"), fa = out("fa.png"), fb = out("fb.png");
-    const std::string opts = " --frames 4 --trails 2 --arrows --width 640";
+    const std::string opts = " --frames 4 --trails 2 --arrows --width 480";
     ASSERT_EQ(run_cli("render " + collide().string() + " --strip " + a.string() + " --frame " +
                       fa.string() + " --time 0.04" + opts)
                   .status,
