@@ -15,9 +15,9 @@ struct InputError : std::runtime_error {
 };
 
 enum class Mode { single, group };
-enum class BedModel { geometric, uniform };
-enum class IntegratorKind { euler, heun, rk4 };
-enum class CollisionTiming { paper, ordered };
+enum class BedModel { geometric, uniform, sequence };
+enum class IntegratorKind { euler, heun, rk4, rk45, exponential };
+enum class CollisionTiming { paper, ordered, dense };
 enum class ColorBy { speed, id };
 
 // Each physical effect is one flag; the kernels are specialised on them.
@@ -46,8 +46,8 @@ struct Scene {
     Mode mode = Mode::single;
 
     struct Fluid {
-        double density = 1000.0;   // rho [kg/m^3]
-        double viscosity = 1.0e-6; // nu [m^2/s]
+        double density = 1000.0;    // rho [kg/m^3]
+        double viscosity = 1.0e-6;  // nu [m^2/s]
         bool operator==(const Fluid&) const = default;
     } fluid;
 
@@ -60,33 +60,34 @@ struct Scene {
     } sediment;
 
     struct Flow {
-        double u_star = 0.116;               // friction velocity [m/s]; drives the flow
-        std::optional<double> tau_star;      // drives the MPM count when given
-        std::optional<double> depth;         // informational [m]
-        std::optional<double> slope;         // informational
-        std::optional<double> mean_velocity; // informational [m/s]
-        double log_origin_d = -0.25;         // y0 / d (assumption, spec 1.1)
-        double roughness_d = 1.0;            // ks / d (assumption, spec 1.1)
-        double kappa = 0.4;                  // von Karman constant
+        double u_star = 0.116;                // friction velocity [m/s]; drives the flow
+        std::optional<double> tau_star;       // drives the MPM count when given
+        std::optional<double> depth;          // informational [m]
+        std::optional<double> slope;          // informational
+        std::optional<double> mean_velocity;  // informational [m/s]
+        double log_origin_d = -0.25;          // y0 / d (assumption, spec 1.1)
+        double roughness_d = 1.0;             // ks / d (assumption, spec 1.1)
+        double kappa = 0.4;                   // von Karman constant
         bool operator==(const Flow&) const = default;
     } flow;
 
     struct Bed {
         BedModel model = BedModel::geometric;
-        double spacing_d = 1.0;         // grain spacing lambda (in d)
-        double jitter_d = 0.0;          // vertical grain jitter (in d), below the crest
-        double e = 0.75;                // tangential restitution (eq. 4)
-        double f = 0.65;                // normal restitution (eq. 4)
-        double stop_protrusion_d = 0.1; // stop threshold protrusion (in d)
-        double alpha_max_deg = 30.0;    // for model: uniform
+        double spacing_d = 1.0;                  // grain spacing lambda (in d)
+        double jitter_d = 0.0;                   // vertical grain jitter (in d), below the crest
+        double e = 0.75;                         // tangential restitution (eq. 4)
+        double f = 0.65;                         // normal restitution (eq. 4)
+        double stop_protrusion_d = 0.1;          // stop threshold protrusion (in d)
+        double alpha_max_deg = 30.0;             // for model: uniform
+        std::vector<double> alpha_sequence_deg;  // for model: sequence (cycled)
         bool operator==(const Bed&) const = default;
     } bed;
 
     struct Particles {
-        std::optional<int> count;        // nullopt = auto (MPM)
-        double e_p = 0.9;                // tangential restitution (eq. 10)
-        double f_p = 0.8;                // normal restitution (eq. 10)
-        double elastic_below = 1.0e-4;   // inelastic-collapse remedy [m/s]
+        std::optional<int> count;       // nullopt = auto (MPM)
+        double e_p = 0.9;               // tangential restitution (eq. 10)
+        double f_p = 0.8;               // normal restitution (eq. 10)
+        double elastic_below = 1.0e-4;  // inelastic-collapse remedy [m/s]
         double pickup_u_ustar = 0.0;
         double pickup_v_ustar = 2.0;
         double pickup_y_d = 0.5;
@@ -107,6 +108,8 @@ struct Scene {
         double dt = 0.002;
         CollisionTiming collision_timing = CollisionTiming::paper;
         int max_contacts_per_particle = 64;  // ordered mode: bound of the work per step
+        double rtol = 1.0e-8;                // rk45: relative error per substep
+        double atol = 1.0e-10;               // rk45: absolute error per substep [m, m/s]
         bool operator==(const Numerics&) const = default;
     } numerics;
 
@@ -135,7 +138,7 @@ struct Scene {
         bool float32 = false;
         bool events = true;
         std::optional<double> events_t_start, events_t_stop;
-        std::vector<int> events_particles;      // empty = all
+        std::vector<int> events_particles;  // empty = all
         bool operator==(const Output&) const = default;
     } output;
 
@@ -144,12 +147,19 @@ struct Scene {
         bool operator==(const Lift&) const = default;
     } lift;
 
+    struct Turbulence {
+        double intensity_u = 2.3;   // sigma_u / u* near the bed (Nezu & Nakagawa 1993)
+        double intensity_v = 1.27;  // sigma_v / u*
+        double timescale = 0.04;    // Lagrangian integral time [s]
+        bool operator==(const Turbulence&) const = default;
+    } turbulence;
+
     struct Render {
         int frames = 16;
         double interval = 0.02;
         std::optional<double> start;  // nullopt = the last frames of the run
         int width = 1280;
-        std::optional<int> height;    // nullopt = from the layer height
+        std::optional<int> height;  // nullopt = from the layer height
         ColorBy color_by = ColorBy::speed;
         bool arrows = false;
         int trails = 0;  // past positions drawn per particle

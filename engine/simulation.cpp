@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "engine/run_file.hpp"
+#include "engine/turbulence.hpp"
 
 namespace bedload {
 
@@ -30,7 +31,8 @@ struct StepPlan {
 };
 
 void check_interrupt(const RunControl& control) {
-    if (control.interrupt && control.interrupt->load()) throw Interrupted("interrupted by a signal");
+    if (control.interrupt && control.interrupt->load())
+        throw Interrupted("interrupted by a signal");
 }
 
 }  // namespace
@@ -41,9 +43,10 @@ Engine::Engine(const Scene& scene, StreamDomain domain, std::size_t n, double le
       physics_(scene),
       derived_(derive(scene)),
       periodic_{scene.mode == Mode::group && scene.effects.periodic_x, length},
-      advance_(select_advance(scene.numerics.integrator, scene.effects)),
+      dynamics_(select_dynamics(scene)),
       scheduler_(scene, physics_, derived_, domain, all_pairs_broad_phase),
       stats_(scene, physics_.mass, n, length),
+      domain_(domain),
       dt_(scene.numerics.dt) {
     state_.resize(n);
     scheduler_.set_periodic(periodic_);
@@ -56,8 +59,10 @@ void Engine::step(std::uint64_t step_index, bool counting) {
     scheduler_.begin_step(state_, t, events_);
 
     auto t0 = Clock::now();
-    advance_(physics_, state_, dt_);  // flow, forces, integrator
+    if (scene_.effects.turbulence) update_turbulence(scene_, state_, dt_, domain_);  // flow
+    dynamics_.advance(physics_, dynamics_.rk45, state_, dt_);  // forces, integrator
     times_.forces_integration += seconds_since(t0);
+    check_integration(t);
 
     scheduler_.resolve(state_, t, dt_, events_);  // bed rebound and collisions
 
@@ -74,13 +79,31 @@ void Engine::step(std::uint64_t step_index, bool counting) {
     }
     stats_.sample(state_, dt_, counting);
     times_.statistics += seconds_since(t0);
-    if (nan_count_ > 0) {
-        const double ratio = dt_ / derived_.relaxation_time;
-        throw std::runtime_error(fmt::format(
-            "non-finite particle state at t = {:.6g} s: the integration diverged (dt/tau_p = {:.3g}); "
-            "reduce numerics.dt below tau_p = {:.3g} s",
-            t + dt_, ratio, derived_.relaxation_time));
+    if (nan_count_ > 0) diverged(t + dt_);
+}
+
+void Engine::check_integration(double t) {
+    // A diverging explicit step (stiff drag) is caught before the contact stages see it.
+    const double limit = 1e3;  // [m/s], far above any bed-load speed
+    const std::size_t n = state_.size();
+    for (std::size_t i = 0; i < n; ++i) {
+        const double u = state_.u_end[i], v = state_.v_end[i];
+        const double dx = state_.x_end[i] - state_.x[i], dy = state_.y_end[i] - state_.y[i];
+        if (!(std::abs(u) < limit && std::abs(v) < limit && std::abs(dx) < limit * dt_ &&
+              std::abs(dy) < limit * dt_)) {
+            ++nan_count_;
+            diverged(t + dt_);
+        }
     }
+}
+
+void Engine::diverged(double t) const {
+    const double ratio = dt_ / derived_.relaxation_time;
+    throw std::runtime_error(fmt::format(
+        "the integration diverged at t = {:.6g} s (dt/tau_p = {:.3g}, stiff drag); use "
+        "numerics.integrator: exponential (stiff-safe) or rk45, or reduce numerics.dt below "
+        "{:.3g} s",
+        t, ratio, 2.0 * derived_.relaxation_time));
 }
 
 Prerun run_prerun(const Scene& scene, const RunControl& control) {
@@ -105,13 +128,15 @@ Prerun run_prerun(const Scene& scene, const RunControl& control) {
         const bool counting = done >= plan.spin_up;
         engine.step(done, counting);
         ++done;
-        if (counting && done % kSampleStride == 0 && !s.resting[0] && out.samples.size() < kMaxSamples)
+        if (counting && done % kSampleStride == 0 && !s.resting[0] &&
+            out.samples.size() < kMaxSamples)
             out.samples.push_back(InitialState{0.0, s.y[0], s.u[0], s.v[0]});
         if (plan.block_ends(done) && engine.statistics().end_block()) {
             out.converged = true;
             break;
         }
-        if (control.progress && done % 1000 == 0) control.progress(double(done) / double(plan.total));
+        if (control.progress && done % 1000 == 0)
+            control.progress(double(done) / double(plan.total));
     }
     out.simulated = double(done) * single.numerics.dt;
     out.summary = engine.statistics().cumulative();
@@ -134,10 +159,11 @@ Scene resolve_scene(const Scene& scene, std::optional<Prerun>& prerun, const Run
     }
     prerun = run_prerun(scene, control);
     if (!(prerun->mean_u > 0.0) || prerun->samples.empty())
-        throw std::runtime_error(fmt::format(
-            "the single-particle pre-run did not saltate (mean velocity {:.3g} m/s after {:.3g} s); "
-            "the particle count from MPM needs a moving particle",
-            prerun->mean_u, prerun->simulated));
+        throw std::runtime_error(
+            fmt::format("the single-particle pre-run did not saltate (mean velocity {:.3g} m/s "
+                        "after {:.3g} s); "
+                        "the particle count from MPM needs a moving particle",
+                        prerun->mean_u, prerun->simulated));
     const Derived der = derive(scene);
     const double d = scene.sediment.diameter;
     // Spec 1.6 step 2: N = q_B L / (A3 d^2 u_p), rounded; L adjusted so N is exact.
@@ -148,9 +174,10 @@ Scene resolve_scene(const Scene& scene, std::optional<Prerun>& prerun, const Run
     }
     if (!scene.domain.length) eff.domain.length = double(*eff.particles.count) / per_length;
     if (*eff.domain.length < 4 * d)
-        throw InputError(fmt::format("the adjusted domain length {:.4g} m is shorter than 4 d; raise "
-                                     "domain.initial_length",
-                                     *eff.domain.length));
+        throw InputError(
+            fmt::format("the adjusted domain length {:.4g} m is shorter than 4 d; raise "
+                        "domain.initial_length",
+                        *eff.domain.length));
     return eff;
 }
 
@@ -173,9 +200,10 @@ void place_explicit(const Scene& sc, ParticleArrays& s, const PeriodicX& periodi
             const double dy = s.y[i] - s.y[j];
             const double dist = std::sqrt(dx * dx + dy * dy);
             if (dist < d * (1.0 - 1e-9))
-                throw InputError(fmt::format(
-                    "particles.initial: particles {} and {} overlap (centre distance {:.4g} d < 1 d)", i,
-                    j, dist / d));
+                throw InputError(
+                    fmt::format("particles.initial: particles {} and {} overlap (centre distance "
+                                "{:.4g} d < 1 d)",
+                                i, j, dist / d));
         }
 }
 
@@ -200,16 +228,18 @@ void place_from_prerun(const Scene& sc, const Prerun& pre, ParticleArrays& s, do
         bool placed = false;
         for (int attempt = 0; attempt < 1000 && !placed; ++attempt) {
             s.x[i] = length * (double(i) + rng.uniform()) / double(n);
-            const auto k = std::min(samples.size() - 1, std::size_t(rng.uniform() * double(samples.size())));
+            const auto k =
+                std::min(samples.size() - 1, std::size_t(rng.uniform() * double(samples.size())));
             s.y[i] = samples[k].y;
             s.u[i] = samples[k].u;
             s.v[i] = samples[k].v;
             placed = !overlaps(i);
         }
         if (!placed)
-            throw InputError(fmt::format("cannot place {} particles without overlap in L = {:.4g} m "
-                                         "(gave up at particle {}); lengthen the domain",
-                                         n, length, i));
+            throw InputError(
+                fmt::format("cannot place {} particles without overlap in L = {:.4g} m "
+                            "(gave up at particle {}); lengthen the domain",
+                            n, length, i));
     }
 }
 
@@ -284,7 +314,8 @@ RunOutcome simulate(const Scene& scene, RunFileWriter* writer, const RunControl&
                     break;
                 }
             }
-            if (control.progress && done % 500 == 0) control.progress(double(done) / double(plan.total));
+            if (control.progress && done % 500 == 0)
+                control.progress(double(done) / double(plan.total));
         }
     } catch (const std::exception& e) {
         if (writer) writer->set_failure(e.what());

@@ -34,7 +34,7 @@ struct Prerun {
 
 // One particle system advancing in time: the inner loop shared by the pre-run and the run.
 class Engine {
-public:
+  public:
     Engine(const Scene& scene, StreamDomain domain, std::size_t n, double length,
            bool all_pairs_broad_phase = false);
 
@@ -44,6 +44,7 @@ public:
     const ContactScheduler& contacts() const { return scheduler_; }
     const PeriodicX& periodic() const { return periodic_; }
     const Physics& physics() const { return physics_; }
+    const Dynamics& dynamics() const { return dynamics_; }
     const Derived& derived() const { return derived_; }
     const std::vector<Event>& step_events() const { return events_; }
     StageTimes& times() { return times_; }
@@ -53,17 +54,21 @@ public:
     void step(std::uint64_t step_index, bool counting);
     double dt() const { return dt_; }
 
-private:
+  private:
+    void check_integration(double t);
+    [[noreturn]] void diverged(double t) const;
+
     const Scene& scene_;
     Physics physics_;
     Derived derived_;
     PeriodicX periodic_;
-    AdvanceFn advance_;
+    Dynamics dynamics_;
     ContactScheduler scheduler_;
     Statistics stats_;
     ParticleArrays state_;
     std::vector<Event> events_;
     StageTimes times_;
+    StreamDomain domain_;
     double dt_;
     std::uint64_t nan_count_ = 0;
 };
@@ -85,15 +90,16 @@ struct RunOutcome {
 };
 
 struct RunControl {
-    const std::atomic<bool>* interrupt = nullptr;      // set by a signal handler
-    std::function<void(double fraction)> progress;     // for the progress bar
-    bool all_pairs_broad_phase = false;                // the test oracle
+    const std::atomic<bool>* interrupt = nullptr;   // set by a signal handler
+    std::function<void(double fraction)> progress;  // for the progress bar
+    bool all_pairs_broad_phase = false;             // the test oracle
 };
 
 // Spec 1.6 steps 1-2: the pre-run and the particle count. Fills in N and L.
 Prerun run_prerun(const Scene& scene, const RunControl& control = {});
 // Resolves `auto` values (N, L) into an effective scene; runs the pre-run when needed.
-Scene resolve_scene(const Scene& scene, std::optional<Prerun>& prerun, const RunControl& control = {});
+Scene resolve_scene(const Scene& scene, std::optional<Prerun>& prerun,
+                    const RunControl& control = {});
 
 // The whole run; writes to `writer` when given. Throws on failure.
 RunOutcome simulate(const Scene& scene, RunFileWriter* writer, const RunControl& control = {});
