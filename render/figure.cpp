@@ -145,7 +145,8 @@ void draw_plot(Painter& p, const PlotGeometry& g, const Settings& s, const Snaps
             if (edge > 0) p.disk(cx, cy, r_px, palette::particle_edge);
             p.disk(cx, cy, r_px - edge, fill);
             if (pv.ring > 0)
-                p.ring(cx, cy, r_px - 0.3 * edge, r_px + std::max(1.5, 0.12 * d_px),
+                p.ring(cx, cy, r_px - 0.3 * edge,
+                       r_px + std::max(0.12 * d_px, std::min(1.5, 0.3 * d_px)),
                        with_alpha(palette::collision, pv.ring));
         }
     }
@@ -178,7 +179,9 @@ void draw_plot(Painter& p, const PlotGeometry& g, const Settings& s, const Snaps
     }
 
     // Collision points from the event log.
-    const double mark_r = std::max(4.0 * ui, 0.55 * d_px);
+    // At least 4 px while grains are visible; sub-pixel grains get sub-pixel marks, else a
+    // wide view of many particles drowns in red.
+    const double mark_r = std::max(0.55 * d_px, std::min(4.0 * ui, 2.0 * d_px));
     for (const Mark& m : snap.marks)
         for (double shift : image_shifts(s, m.x - mark_r / g.scale, m.x + mark_r / g.scale))
             burst(p, g.px(m.x + shift), g.py(m.y), mark_r, std::max(1.0, 0.1 * d_px),
