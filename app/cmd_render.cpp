@@ -19,6 +19,14 @@ struct RenderCli {
     std::vector<std::pair<std::string, std::string>> keys;
 };
 
+// The render key a flag overrides: --movie-start -> movie_start, --speed-max -> speed_max_ustar.
+std::string render_key(const std::string& flag) {
+    std::string key = flag;
+    for (char& c : key)
+        if (c == '-') c = '_';
+    return key == "speed_max" ? "speed_max_ustar" : key;
+}
+
 std::pair<double, double> parse_view(const std::string& text) {
     const auto comma = text.find(',');
     try {
@@ -83,11 +91,7 @@ void register_render(CLI::App& app) {
         render::RenderJob job = cli->job;
         for (const auto& [flag, value] : cli->keys) {
             if (value.empty()) continue;
-            std::string key = flag;
-            for (char& c : key)
-                if (c == '-') c = '_';
-            if (key == "speed_max") key = "speed_max_ustar";
-            job.options.overrides.push_back("render." + key + "=" + value);
+            job.options.overrides.push_back("render." + render_key(flag) + "=" + value);
         }
         if (cli->arrows && cli->no_arrows)
             throw InputError("--arrows and --no-arrows contradict each other");
@@ -102,26 +106,21 @@ void register_render(CLI::App& app) {
         if (!cli->view.empty()) job.options.view = parse_view(cli->view);
         auto bar = std::make_shared<ProgressBar>("render");
         job.progress = [bar](double f) { bar->update(f); };
+        std::vector<std::string> written;
         try {
-            render::run_render_job(job);
+            written = render::run_render_job(job);
         } catch (const InputError& e) {
             // The scene parser names an override "--set render.key"; name the flag given.
             std::string message = e.what();
             for (const auto& [flag, value] : cli->keys) {
                 if (value.empty()) continue;
-                std::string key = flag;
-                for (char& c : key)
-                    if (c == '-') c = '_';
-                if (key == "speed_max") key = "speed_max_ustar";
-                const std::string from = "--set render." + key + ":";
+                const std::string from = "--set render." + render_key(flag) + ":";
                 if (const auto at = message.find(from); at != std::string::npos)
                     message.replace(at, from.size(), "--" + flag + ":");
             }
             throw InputError(message);
         }
-        for (const std::string* out : std::initializer_list<const std::string*>{
-                 &job.strip, &job.frame, &job.movie, &job.gif})
-            if (!out->empty()) fmt::print("{}\n", *out);
+        for (const auto& path : written) fmt::print("{}\n", path);
     });
 }
 

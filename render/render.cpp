@@ -376,7 +376,7 @@ void Renderer::movie(const std::string& mp4, const std::string& gif, const std::
     if (!poster.empty()) write_png(first, poster);
 }
 
-void run_render_job(const RenderJob& job) {
+std::vector<std::string> run_render_job(const RenderJob& job) {
     namespace fs = std::filesystem;
     if (job.strip.empty() && job.frame.empty() && job.movie.empty() && job.gif.empty())
         throw InputError("nothing to render: give --strip, --frame, --movie or --gif");
@@ -416,9 +416,22 @@ void run_render_job(const RenderJob& job) {
     }
 
     const PngInfo png{r.png_dpi()};
-    if (!job.strip.empty()) write_png(r.strip(), job.strip, png);
-    if (!job.frame.empty()) write_png(r.frame(*job.time), job.frame, png);
-    if (!job.movie.empty() || !job.gif.empty()) r.movie(job.movie, job.gif, poster, job.progress);
+    std::vector<std::string> written;
+    if (!job.strip.empty()) {
+        write_png(r.strip(), job.strip, png);
+        written.push_back(job.strip);
+    }
+    if (!job.frame.empty()) {
+        write_png(r.frame(*job.time), job.frame, png);
+        written.push_back(job.frame);
+    }
+    if (!job.movie.empty() || !job.gif.empty()) {
+        r.movie(job.movie, job.gif, poster, job.progress);
+        for (const std::string* out :
+             std::initializer_list<const std::string*>{&job.movie, &job.gif, &poster})
+            if (!out->empty()) written.push_back(*out);
+    }
+    return written;
 }
 
 }  // namespace bedload::render

@@ -82,7 +82,7 @@ class Renderer {
 };
 
 // `bedload render`: validates every input and output first, then writes each output through
-// a part file. Empty paths are outputs not wanted.
+// a part file. Empty paths are outputs not wanted. Returns the files written.
 struct RenderJob {
     std::string run;
     RenderOptions options;
@@ -90,6 +90,6 @@ struct RenderJob {
     std::optional<double> time;  // of the single frame
     std::function<void(double)> progress;
 };
-void run_render_job(const RenderJob& job);
+std::vector<std::string> run_render_job(const RenderJob& job);
 
 }  // namespace bedload::render
