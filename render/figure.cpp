@@ -53,8 +53,12 @@ std::vector<double> image_shifts(const Settings& s, double lo, double hi) {
     return out;
 }
 
-// A star of rays: the mark of a particle-particle collision.
+// A star of rays: the mark of a particle-particle collision (a dot when below 2 px).
 void burst(Painter& p, double cx, double cy, double r, double width, Rgba c) {
+    if (r * p.scale() < 2.0) {
+        p.disk(cx, cy, 0.5 * r, c);
+        return;
+    }
     for (int k = 0; k < 8; ++k) {
         const double a = std::numbers::pi * (k + 0.5) / 4;
         p.line(cx + 0.35 * r * std::cos(a), cy + 0.35 * r * std::sin(a), cx + r * std::cos(a),
@@ -144,7 +148,7 @@ void draw_plot(Painter& p, const PlotGeometry& g, const Settings& s, const Snaps
             const double cx = g.px(pv.x + shift), cy = g.py(pv.y);
             if (edge > 0) p.disk(cx, cy, r_px, palette::particle_edge);
             p.disk(cx, cy, r_px - edge, fill);
-            if (pv.ring > 0)
+            if (pv.ring > 0 && r_px >= 2)  // a smaller ring would hide the particle
                 p.ring(cx, cy, r_px - 0.3 * edge,
                        r_px + std::max(0.12 * d_px, std::min(1.5, 0.3 * d_px)),
                        with_alpha(palette::collision, pv.ring));
