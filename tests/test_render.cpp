@@ -26,7 +26,7 @@ constexpr double kD = 0.004;    // grain diameter [m]
 constexpr double kL = 0.1;      // domain length [m], 25 d
 constexpr double kSpeed = 0.2;  // approach speed of the colliding pair [m/s]
 
-// Three particles at rest in still water (no forces), one of them straddling x = 0.
+// Three particles at rest in still water (no forces) above the bed, one of them straddling x = 0.
 const char* kStill = R"(
 scene: still
 mode: group
@@ -38,7 +38,7 @@ particles:
     - {x: 0.0008, y: 0.02, u: 0.0, v: 0.0}
     - {x: 0.07, y: 0.012, u: 0.0, v: 0.0}
 domain: {length: 0.1}
-effects: [periodic_x]
+effects: [bed_rebound, periodic_x]
 run: {t_end: 0.3, spin_up: 0.0, block: 0.1, min_blocks: 3, output_stride: 5}
 )";
 
@@ -196,6 +196,21 @@ TEST_F(RenderTest, ParticleColourAtItsPixelAndBackgroundElsewhere) {
     EXPECT_EQ(probe(img, g.px(0.03), g.py(0.025)), palette::water);
     // A particle is a disk, not a square: its bounding-box corner is background.
     EXPECT_EQ(probe(img, g.px(0.03) - 0.45 * d_px, g.py(0.01) - 0.45 * d_px), palette::water);
+}
+
+TEST_F(RenderTest, BedIsARowOfGrainsBelowTheCrest) {
+    Renderer r(still().string(), by_id());
+    FrameLayout L;
+    const Image img = r.frame(0.1, &L);
+    const PlotGeometry& g = L.plot;
+    // Grains of diameter d, touching, centred at y = -d/2 and x = (k + 1/2) d.
+    for (int k : {3, 10, 20}) {
+        const double centre = (k + 0.5) * kD;
+        EXPECT_TRUE(near(probe(img, g.px(centre), g.py(-0.25 * kD)), palette::grain)) << k;
+        // Above the crest y = 0: water; in the dip where two grains touch: water too.
+        EXPECT_EQ(probe(img, g.px(centre), g.py(0.1 * kD)), palette::water) << k;
+        EXPECT_EQ(probe(img, g.px(k * kD), g.py(-0.15 * kD)), palette::water) << k;
+    }
 }
 
 TEST_F(RenderTest, SpeedColourFollowsViridis) {
