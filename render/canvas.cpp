@@ -171,7 +171,7 @@ Canvas::Canvas() : impl_(std::make_unique<Impl>()) {
     GLint max_rb = 0, max_samples = 0;
     glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_rb);
     glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
-    m.tile = std::min(4096, int(max_rb));
+    m.tile = std::min(2048, int(max_rb));  // bounds the multisample memory (64 MB)
     m.samples = std::clamp(int(max_samples), 1, 4);
     // llvmpipe mallocs and frees its bins every frame; keeping freed memory in the heap
     // saves re-faulting it in (measured: a third of the page faults of a movie).

@@ -29,7 +29,6 @@ void Renderer::resolve(const RenderOptions& o) {
     opt_ = scene.render;
     opt_publication_ = o.publication;
     ss_ = o.publication ? kPublicationSupersample : 1;
-
     size_scale_ = o.publication ? kPublicationScale : 1;
 
     Settings& s = settings_;
@@ -54,14 +53,10 @@ void Renderer::resolve(const RenderOptions& o) {
     s.show_bed = scene.effects.bed_rebound;
     s.show_collisions = scene.effects.particle_collisions;
 
-    int top_id = 0;
-    for (int id : data_.ids()) top_id = std::max(top_id, id);
-    index_of_id_.assign(std::size_t(top_id) + 1, -1);
-    for (std::size_t k = 0; k < data_.ids().size(); ++k)
-        if (data_.ids()[k] >= 0) index_of_id_[std::size_t(data_.ids()[k])] = int(k);
+    for (int id : data_.ids()) id_span_ = std::max(id_span_, std::size_t(std::max(id, 0)) + 1);
 
-    // The colour scale, the layer height and (without periodic x) the view come from the strip
-    // and movie windows together, so that strip, movie and poster agree.
+    // The colour scale and the layer height come from the strip and movie windows together,
+    // so that strip, movie and poster agree.
     const auto& t = data_.times();
     const double strip_first = opt_.start.value_or(t.back() - (opt_.frames - 1) * opt_.interval);
     const std::size_t s0 = data_.nearest_frame(strip_first);
@@ -79,8 +74,6 @@ void Renderer::resolve(const RenderOptions& o) {
         }
         e.max_speed = std::max(e.max_speed, x.max_speed);
         e.max_y = std::max(e.max_y, x.max_y);
-        e.min_x = std::min(e.min_x, x.min_x);
-        e.max_x = std::max(e.max_x, x.max_x);
     };
     if (s1 + 1 < f0 || f1 + 1 < s0) {
         merge(data_.scan(s0, s1 - s0 + 1));
@@ -176,7 +169,7 @@ void Renderer::add_collisions(Snapshot& snap, double t0, double t1, double fade_
     if (lo == hi) return;
     // Where each particle id sits in this snapshot (particles with NaN states are left out).
     std::vector<int>& slot = slot_;
-    slot.assign(index_of_id_.size(), -1);
+    slot.assign(id_span_, -1);
     for (std::size_t k = 0; k < snap.particles.size(); ++k)
         slot[std::size_t(snap.particles[k].id)] = int(k);
     for (std::size_t k = lo; k < hi; ++k) {

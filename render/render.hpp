@@ -68,7 +68,8 @@ class Renderer {
     bool opt_publication_ = false;
     int ss_ = 1, size_scale_ = 1;
     Settings settings_;
-    std::vector<int> index_of_id_, slot_;
+    std::size_t id_span_ = 0;  // largest particle id + 1
+    std::vector<int> slot_;    // add_collisions: where each id sits in a snapshot
     std::unique_ptr<FontAtlas> fonts_;
     std::unique_ptr<Canvas> canvas_;
     DisplayList list_;

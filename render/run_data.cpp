@@ -104,19 +104,17 @@ RunData::Extent RunData::scan(std::size_t first, std::size_t count) {
     const std::size_t block =
         std::max<std::size_t>(1, (std::size_t(1) << 20) / std::max<std::size_t>(1, ids_.size()));
     Extent e;
-    std::vector<double> x, y, u, v;
+    std::vector<double> y, u, v;
     for (std::size_t f = first; f < first + count; f += block) {
         const std::size_t n = std::min(block, first + count - f);
-        read_columns(f, n, {&x, &y, &u, &v}, {"x", "y", "u", "v"});
+        read_columns(f, n, {&y, &u, &v}, {"y", "u", "v"});
         for (std::size_t k = 0; k < u.size(); ++k) {
-            if (!std::isfinite(x[k]) || !std::isfinite(y[k])) continue;
+            if (!std::isfinite(y[k])) continue;
             const double s = std::hypot(u[k], v[k]);
             if (std::isfinite(s)) e.max_speed = std::max(e.max_speed, s);
-            if (!e.any) e.min_x = e.max_x = x[k], e.max_y = y[k];
+            if (!e.any) e.max_y = y[k];
             e.any = true;
             e.max_y = std::max(e.max_y, y[k]);
-            e.min_x = std::min(e.min_x, x[k]);
-            e.max_x = std::max(e.max_x, x[k]);
         }
     }
     return e;

@@ -51,10 +51,9 @@ class RunData {
     bool covers(double t) const;
 
     FrameBlock read(std::size_t first, std::size_t count);
-    // What frames [first, first + count) span, read block by block.
+    // The top speed and height over frames [first, first + count), read block by block.
     struct Extent {
         double max_speed = 0, max_y = 0;
-        double min_x = 0, max_x = 0;
         bool any = false;
     };
     Extent scan(std::size_t first, std::size_t count);
