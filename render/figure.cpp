@@ -268,10 +268,12 @@ double draw_id_legend(Painter& p, const Settings& s, double x, double y, double 
     for (int k = 0; k < n; ++k) {
         ParticleView pv;
         pv.id = k;
-        const double r = 7 * ui;
+        const double r = 8 * ui;
         p.disk(x + r, y - 0.5 * kCapHeight * size, r, palette::particle_edge);
-        p.disk(x + r, y - 0.5 * kCapHeight * size, r - std::max(0.7, 0.6 * ui),
-               particle_color(s, pv));
+        const Rgba fill = particle_color(s, pv);
+        p.disk(x + r, y - 0.5 * kCapHeight * size, r - std::max(0.7, 0.6 * ui), fill);
+        p.text(x + r, y, std::to_string(k + 1), Face::bold, size,
+               luminance(fill) < 0.3 ? Rgba{255, 255, 255, 255} : palette::ink, Align::center);
         x += 2 * r + 4 * ui;
     }
     if (s.particles > 8)
