@@ -16,26 +16,33 @@ using namespace bedload;
 
 namespace {
 
-// Run files made once per process, in a private temporary directory.
+// Run files made once per process, in a private temporary directory removed at exit.
+struct RunFiles {
+    std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                ("bedload_bench_render_" + std::to_string(getpid()));
+    std::map<std::string, std::string> made;
+    ~RunFiles() {
+        std::error_code ec;
+        std::filesystem::remove_all(dir, ec);
+    }
+};
+
 const std::string& run_file(const std::string& name) {
-    static std::map<std::string, std::string> made;
-    if (auto it = made.find(name); it != made.end()) return it->second;
-    static const std::filesystem::path dir = [] {
-        auto p = std::filesystem::temp_directory_path() /
-                 ("bedload_bench_render_" + std::to_string(getpid()));
-        std::filesystem::create_directories(p);
-        return p;
-    }();
-    const std::string path = (dir / (name + ".h5")).string();
+    static RunFiles files;
+    if (auto it = files.made.find(name); it != files.made.end()) return it->second;
+    std::filesystem::create_directories(files.dir);
+    const std::string path = (files.dir / (name + ".h5")).string();
     std::vector<std::string> sets;
     if (name == "group_10k")  // the table-1 group at 10^4 particles, in a long dilute domain
         sets = {"particles.count=10000", "domain.length=250", "run.t_end=0.6", "run.spin_up=0.2",
                 "run.block=0.2"};
     const Scene scene =
         load_scene_file(std::string(BEDLOAD_SOURCE_DIR) + "/configs/table1_group.yaml", sets);
-    RunFileWriter writer(path);
-    simulate(scene, &writer);
-    return made.emplace(name, path).first->second;
+    {
+        RunFileWriter writer(path);
+        simulate(scene, &writer);
+    }
+    return files.made.emplace(name, path).first->second;
 }
 
 void RenderFrames(benchmark::State& state, const std::string& run, int width, int height) {
