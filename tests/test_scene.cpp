@@ -65,7 +65,7 @@ lift: {coefficient: 0.3}
 turbulence: {intensity_u: 2.0, intensity_v: 1.1, timescale: 0.05}
 render: {frames: 12, interval: 0.03, start: 10.5, width: 640, height: 200, color_by: id,
          arrows: true, trails: 4, fps: 25, movie_start: 5.5, movie_stop: 9.5,
-         movie_width: 800, movie_height: 240}
+         movie_width: 800, movie_height: 240, movie_speed: 0.5, speed_max_ustar: 12}
 )";
 
 // Every value of a YAML tree by dotted key path: scalars, lists of scalars as one
