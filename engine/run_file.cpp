@@ -28,7 +28,8 @@ H5::Group make_group(H5::H5Location& parent, const std::string& name) {
     hid_t id = H5Gcreate2(parent.getId(), name.c_str(), H5P_DEFAULT, gcpl, H5P_DEFAULT);
     H5Pclose(gcpl);
     if (id < 0) throw std::runtime_error("cannot create HDF5 group " + name);
-    H5::Group g(id);
+    H5::Group g(id);  // takes its own reference to the id
+    H5Gclose(id);
     return g;
 }
 
@@ -546,7 +547,9 @@ namespace {
 H5::Attribute open_attr(H5::H5File& f, const std::string& obj, const std::string& name) {
     hid_t id = H5Aopen_by_name(f.getId(), obj.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT);
     if (id < 0) throw std::runtime_error("missing attribute " + obj + "@" + name);
-    return H5::Attribute(id);
+    H5::Attribute a(id);  // takes its own reference to the id
+    H5Aclose(id);
+    return a;
 }
 }  // namespace
 
