@@ -48,7 +48,7 @@ figure { margin: 4mm 0 5mm; break-inside: avoid; page-break-inside: avoid; }
 figure .svg svg { width: 100%; height: auto; display: block; }
 figure.half .svg { width: 80%; margin: 0 auto; }
 figure img, figure video { display: block; max-width: 100%; margin: 0 auto; border: 0.5pt solid #ddd; }
-figure img.strip { max-height: 228mm; width: auto; }
+figure img.strip { max-height: 240mm; width: auto; }
 figcaption { font-size: 8.6pt; color: #2b2b2b; margin-top: 1.5mm; line-height: 1.35; }
 figcaption b { font-weight: 700; }
 .files { color: var(--muted); font-size: 7.8pt; }
