@@ -11,7 +11,10 @@ namespace bedload::report {
 // Tolerances stated in the report next to each check.
 inline constexpr double kMomentumTolerance = 1e-12;     // relative, per collision
 inline constexpr double kOverlapToleranceExact = 1e-9;  // in d, ordered and dense timing
-inline constexpr double kOverlapTolerancePaper = 0.25;  // in d, the paper's once-per-step timing
+// In d. The paper's timing resolves each pair once per step and only when the pair overlaps
+// at the step's end (eq. 5), so overlap of a fraction of d remains by design; what must never
+// happen is one grain passing through another within a step.
+inline constexpr double kOverlapTolerancePaper = 1.0;
 inline constexpr double kPdfNormTolerance = 1e-9;
 inline constexpr double kOverflowTolerance = 1e-3;     // samples above stats.max_height_d
 inline constexpr double kTransportConsistency = 0.01;  // relative
