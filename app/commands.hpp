@@ -9,6 +9,7 @@ namespace bedload::app {
 void register_run(CLI::App& app);
 void register_validate(CLI::App& app);
 void register_inspect(CLI::App& app);
+void register_study(CLI::App& app);
 
 // The `inspect` JSON object of a run file (the contract of spec 4).
 nlohmann::ordered_json inspect_json(const std::string& run_path);

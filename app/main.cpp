@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
     bedload::app::register_run(app);
     bedload::app::register_validate(app);
     bedload::app::register_inspect(app);
+    bedload::app::register_study(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

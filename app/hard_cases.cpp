@@ -1,0 +1,268 @@
+#include "app/hard_cases.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "app/strict_yaml.hpp"
+#include "app/study.hpp"
+#include "engine/physics.hpp"
+#include "engine/simulation.hpp"
+
+namespace bedload::app {
+
+namespace fs = std::filesystem;
+
+std::vector<HardCase> load_hard_cases(const std::string& dir) {
+    const std::string path = (fs::path(dir) / "cases.yaml").string();
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError(fmt::format("{}: cannot open the hard-case list", path));
+    std::stringstream ss;
+    ss << in.rdbuf();
+    YAML::Node root;
+    try {
+        root = YAML::Load(ss.str());
+    } catch (const YAML::ParserException& e) {
+        throw InputError(fmt::format("{}:{}: YAML syntax error: {}", path, e.mark.line + 1, e.msg));
+    }
+    reject_duplicate_keys(root, path);
+    StrictMap top(root, "", path);
+    const YAML::Node list = top.raw("cases");
+    if (!list.IsSequence() || list.size() == 0)
+        top.fail_at(list, "cases", "must be a non-empty list of cases");
+    top.finish();
+    std::vector<HardCase> out;
+    for (std::size_t i = 0; i < list.size(); ++i) {
+        StrictMap m(list[i], fmt::format("cases[{}]", i), path);
+        HardCase c;
+        c.name = m.text("case", "");
+        if (c.name.empty()) m.fail_at(list[i], "case", "is required (the case's name)");
+        for (const auto& other : out)
+            if (other.name == c.name)
+                m.fail_at(list[i], "case", fmt::format("'{}' is given twice", c.name));
+        c.description = m.text("description", "");
+        const std::string scene = m.text("scene", "");
+        if (scene.empty()) m.fail_at(list[i], "scene", "is required (the case's scene file)");
+        c.scene_path = (fs::path(dir) / scene).string();
+        c.set = m.strings("set", {});
+        {
+            StrictMap st = m.child("steps");
+            c.short_steps = std::uint64_t(st.integer("short", 1000, 1, 100'000'000));
+            c.long_steps =
+                std::uint64_t(st.integer("long", (long long)c.short_steps, 1, 1'000'000'000));
+            st.finish();
+        }
+        c.overlap_tolerance_d = m.number("overlap_tolerance_d", c.overlap_tolerance_d, 0.0, 1.0);
+        c.momentum_tolerance = m.number("momentum_tolerance", c.momentum_tolerance, 0.0, 1.0);
+        c.max_speed = m.number("max_speed", c.max_speed, 0.0, 1e6);
+        if (m.present("expect_error")) c.expect_error = m.text("expect_error", "");
+        auto count = [&](const char* key, std::optional<std::uint64_t>& field) {
+            if (m.present(key)) field = std::uint64_t(m.integer(key, 0, 0, 1'000'000'000'000));
+        };
+        count("min_collisions", c.min_collisions);
+        count("max_collisions", c.max_collisions);
+        count("min_stops", c.min_stops);
+        count("max_contacts_before_stop", c.max_contacts_before_stop);
+        count("max_events_in_step", c.max_events_in_step);
+        if (m.present("min_y_d")) c.min_y_d = m.number("min_y_d", 0, -10.0, 100.0);
+        if (m.present("total_momentum_tolerance"))
+            c.total_momentum_tolerance = m.number("total_momentum_tolerance", 0, 0.0, 1.0);
+        m.finish();
+        out.push_back(c);
+    }
+    return out;
+}
+
+namespace {
+
+struct Recorder {
+    const HardCase& c;
+    std::vector<CheckResult> out;
+
+    // value <= tolerance passes.
+    void at_most(const std::string& check, double value, double tolerance,
+                 const std::string& note = "") {
+        out.push_back({c.name, check, value, "", tolerance, "", value <= tolerance, note});
+    }
+    void at_least(const std::string& check, double value, double minimum,
+                  const std::string& note = "") {
+        out.push_back({c.name, check, value, "", minimum, "", value >= minimum, note});
+    }
+};
+
+double wrapped_dx(const PeriodicX& p, double a, double b) {
+    return a - b - p.image_shift(a, b);
+}
+
+}  // namespace
+
+std::vector<CheckResult> run_hard_case(const HardCase& c, bool long_version) {
+    Recorder rec{c, {}};
+    const std::uint64_t steps = long_version ? c.long_steps : c.short_steps;
+    Scene scene;
+    try {
+        scene = load_scene_file(c.scene_path, c.set);
+    } catch (const std::exception& e) {
+        if (!c.expect_error) throw;
+        scene = Scene{};
+        rec.out.push_back({c.name, "error_names_fix", 0, e.what(), 0, *c.expect_error,
+                           std::string(e.what()).find(*c.expect_error) != std::string::npos,
+                           "rejected at load time"});
+        return rec.out;
+    }
+    scene.run.t_end = double(steps) * scene.numerics.dt;
+    scene.run.spin_up = std::min(scene.run.spin_up, 0.5 * scene.run.t_end);
+    scene.run.block = scene.run.t_end;
+
+    if (c.expect_error) {
+        // The case must fail with a message that names the fix.
+        std::string message;
+        try {
+            simulate(scene, nullptr);
+        } catch (const std::exception& e) {
+            message = e.what();
+        }
+        const bool pass = !message.empty() && message.find(*c.expect_error) != std::string::npos;
+        rec.out.push_back({c.name, "error_names_fix", 0, message.empty() ? "no error" : message, 0,
+                           *c.expect_error, pass, ""});
+        return rec.out;
+    }
+
+    std::optional<Prerun> prerun;
+    Scene eff = resolve_scene(scene, prerun);
+    if (eff.mode == Mode::group && eff.particles.initial.empty())
+        eff.particles.initial = place_group(eff, *prerun, eff.run.seed);
+    const std::size_t n = eff.mode == Mode::group ? std::size_t(*eff.particles.count) : 1;
+    const double d = eff.sediment.diameter;
+    Engine e(eff, StreamDomain::particle, n, eff.domain.length.value_or(0.0));
+    auto& s = e.state();
+    if (!eff.particles.initial.empty()) {
+        for (std::size_t i = 0; i < n; ++i) {
+            s.x[i] = eff.particles.initial[i].x;
+            s.y[i] = eff.particles.initial[i].y;
+            s.u[i] = eff.particles.initial[i].u;
+            s.v[i] = eff.particles.initial[i].v;
+            s.wraps[i] = e.periodic().wrap(s.x[i]);
+        }
+    } else {
+        s.resting[0] = 1;
+        s.y[0] = eff.particles.pickup_y_d * d;
+    }
+    const double m = e.physics().mass;
+    auto momentum = [&](double& px, double& py, double& scale) {
+        px = py = scale = 0;
+        for (std::size_t i = 0; i < n; ++i) {
+            px += m * s.u[i];
+            py += m * s.v[i];
+            scale += m * std::hypot(s.u[i], s.v[i]);
+        }
+    };
+    double px0, py0, scale0;
+    momentum(px0, py0, scale0);
+
+    std::uint64_t first_stop_contacts = 0, contacts = 0, max_events = 0, non_finite = 0;
+    bool stopped = false;
+    double max_speed = 0, min_y = 1e300, max_momentum_drift = 0;
+    std::string failure;
+    std::uint64_t done = 0;
+    try {
+        for (; done < steps; ++done) {
+            e.step(done, true);
+            std::uint64_t events = 0;
+            for (const Event& ev : e.step_events()) {
+                if (ev.kind == EventKind::bed_impact || ev.kind == EventKind::particle_collision)
+                    ++events;
+                if (ev.kind == EventKind::bed_impact && !stopped) ++contacts;
+                if (ev.kind == EventKind::stop && !stopped) {
+                    stopped = true;
+                    first_stop_contacts = contacts;
+                }
+            }
+            max_events = std::max(max_events, events);
+            for (std::size_t i = 0; i < n; ++i) {
+                const double sp = std::hypot(s.u[i], s.v[i]);
+                if (!std::isfinite(sp + s.x[i] + s.y[i])) ++non_finite;
+                max_speed = std::max(max_speed, sp);
+                min_y = std::min(min_y, s.y[i]);
+            }
+            if (c.total_momentum_tolerance) {
+                double px, py, scale;
+                momentum(px, py, scale);
+                max_momentum_drift = std::max(
+                    max_momentum_drift, std::hypot(px - px0, py - py0) / std::max(scale0, 1e-300));
+            }
+        }
+    } catch (const std::exception& ex) {
+        failure = ex.what();
+    }
+    rec.out.push_back({c.name, "runs_to_completion", double(done), failure, double(steps), "",
+                       failure.empty() && done == steps, failure.empty() ? "" : failure});
+    rec.at_most("no_nan_inf", double(e.nan_count() + non_finite), 0.0);
+    rec.at_most("n_constant", std::abs(double(s.size()) - double(n)), 0.0,
+                fmt::format("N = {}", n));
+
+    // Residual overlap: the engine's measure at the start of every step, and after the last.
+    double overlap = e.contacts().counters().max_overlap;
+    if (eff.effects.particle_collisions)
+        for (std::size_t i = 0; i < n; ++i)
+            for (std::size_t j = i + 1; j < n; ++j) {
+                if (s.resting[i] || s.resting[j]) continue;
+                const double dist =
+                    std::hypot(wrapped_dx(e.periodic(), s.x[i], s.x[j]), s.y[i] - s.y[j]);
+                overlap = std::max(overlap, d - dist);
+            }
+    rec.at_most("max_overlap_d", std::max(0.0, overlap) / d, c.overlap_tolerance_d,
+                to_string(eff.numerics.collision_timing) + " contact timing");
+    const auto& k = e.contacts().counters();
+    rec.at_most("max_momentum_error", k.max_momentum_error, c.momentum_tolerance,
+                fmt::format("{} collisions", k.particle_collisions));
+    rec.at_most("energy_gains", double(k.energy_gains), 0.0,
+                fmt::format("largest relative gain {:.3g}", k.max_relative_energy_gain));
+    rec.at_most("max_speed_m_s", max_speed, c.max_speed, "bounded energy");
+    if (c.min_collisions)
+        rec.at_least("collisions", double(k.particle_collisions), double(*c.min_collisions));
+    if (c.max_collisions)
+        rec.at_most("collisions_at_most", double(k.particle_collisions), double(*c.max_collisions));
+    if (c.min_stops) rec.at_least("stops", double(k.stops), double(*c.min_stops));
+    if (c.max_contacts_before_stop)
+        rec.at_most("contacts_before_stop",
+                    stopped ? double(first_stop_contacts) : std::numeric_limits<double>::infinity(),
+                    double(*c.max_contacts_before_stop),
+                    stopped ? "" : "the stop criterion was never reached");
+    if (c.max_events_in_step)
+        rec.at_most("max_events_in_step", double(max_events), double(*c.max_events_in_step),
+                    fmt::format("{} bed contacts ended pinned", k.pinned));
+    if (c.min_y_d) rec.at_least("min_y_d", min_y / d, *c.min_y_d);
+    if (c.total_momentum_tolerance)
+        rec.at_most("total_momentum_drift", max_momentum_drift, *c.total_momentum_tolerance);
+    return rec.out;
+}
+
+std::string checks_json(const std::vector<CheckResult>& checks) {
+    nlohmann::ordered_json list = nlohmann::ordered_json::array();
+    for (const auto& c : checks) {
+        nlohmann::ordered_json j;
+        j["case"] = c.case_name;
+        j["check"] = c.check;
+        if (!c.text_value.empty())
+            j["value"] = c.text_value;
+        else if (std::isfinite(c.value))
+            j["value"] = c.value;
+        else
+            j["value"] = nullptr;
+        if (!c.text_tolerance.empty())
+            j["tolerance"] = c.text_tolerance;
+        else
+            j["tolerance"] = c.tolerance;
+        j["pass"] = c.pass;
+        if (!c.note.empty()) j["note"] = c.note;
+        list.push_back(j);
+    }
+    return list.dump(2) + "\n";
+}
+
+}  // namespace bedload::app
