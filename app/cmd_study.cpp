@@ -85,6 +85,7 @@ void register_study(CLI::App& app) {
             if (!hc->only.empty() &&
                 std::find(hc->only.begin(), hc->only.end(), c.name) == hc->only.end())
                 continue;
+            if (c.long_only && !hc->long_version) continue;
             for (auto& r : run_hard_case(c, hc->long_version)) {
                 if (!r.pass) {
                     ++failed;

@@ -59,6 +59,7 @@ std::vector<HardCase> load_hard_cases(const std::string& dir) {
         c.overlap_tolerance_d = m.number("overlap_tolerance_d", c.overlap_tolerance_d, 0.0, 1.0);
         c.momentum_tolerance = m.number("momentum_tolerance", c.momentum_tolerance, 0.0, 1.0);
         c.max_speed = m.number("max_speed", c.max_speed, 0.0, 1e6);
+        c.long_only = m.flag("long_only", false);
         if (m.present("expect_error")) c.expect_error = m.text("expect_error", "");
         auto count = [&](const char* key, std::optional<std::uint64_t>& field) {
             if (m.present(key)) field = std::uint64_t(m.integer(key, 0, 0, 1'000'000'000'000));
@@ -116,7 +117,6 @@ std::vector<CheckResult> run_hard_case(const HardCase& c, bool long_version) {
     }
     scene.run.t_end = double(steps) * scene.numerics.dt;
     scene.run.spin_up = std::min(scene.run.spin_up, 0.5 * scene.run.t_end);
-    scene.run.block = scene.run.t_end;
 
     if (c.expect_error) {
         // The case must fail with a message that names the fix.
@@ -152,6 +152,13 @@ std::vector<CheckResult> run_hard_case(const HardCase& c, bool long_version) {
         s.resting[0] = 1;
         s.y[0] = eff.particles.pickup_y_d * d;
     }
+    if (eff.effects.particle_collisions)  // as `run` does: overlapping starts are an input error
+        for (std::size_t i = 0; i < n; ++i)
+            for (std::size_t j = i + 1; j < n; ++j)
+                if (std::hypot(wrapped_dx(e.periodic(), s.x[i], s.x[j]), s.y[i] - s.y[j]) <
+                    d * (1.0 - 1e-9))
+                    throw InputError(fmt::format("{}: particles {} and {} overlap at the start",
+                                                 c.scene_path, i, j));
     const double m = e.physics().mass;
     auto momentum = [&](double& px, double& py, double& scale) {
         px = py = scale = 0;

@@ -21,6 +21,7 @@ struct HardCase {
     double overlap_tolerance_d = 1e-9;        // residual overlap allowed, in d
     double momentum_tolerance = 1e-12;        // per collision, relative
     double max_speed = 5.0;                   // [m/s]: bounded energy
+    bool long_only = false;                   // runs in the long version only
     std::optional<std::string> expect_error;  // the run must fail with this in its message
     std::optional<std::uint64_t> min_collisions, max_collisions, min_stops;
     std::optional<std::uint64_t> max_contacts_before_stop, max_events_in_step;

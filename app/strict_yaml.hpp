@@ -76,6 +76,15 @@ class StrictMap {
             fail_at(n, key, fmt::format("= {} is out of range [{}, {}]", x, lo, hi));
         return x;
     }
+    bool flag(const std::string& key, bool fallback) {
+        if (!present(key)) return fallback;
+        const YAML::Node n = raw(key);
+        try {
+            return n.as<bool>();
+        } catch (const YAML::Exception&) {
+            fail_at(n, key, "must be true or false");
+        }
+    }
     std::string text(const std::string& key, const std::string& fallback) {
         if (!present(key)) return fallback;
         const YAML::Node n = raw(key);

@@ -391,8 +391,10 @@ void compare_statistics(StudyRow& row, const std::vector<SeedStatistics>& pt,
         }
         samples.push_back(l1(pa, pr, bin_width));
     }
-    row.pdf_l1_lo = percentile(samples, 0.025);
-    row.pdf_l1_hi = percentile(samples, 0.975);
+    // The basic (reverse-percentile) interval: the noise biases L1 upward, and the
+    // resampled L1 are biased once more, so reflecting them corrects the bias.
+    row.pdf_l1_lo = std::max(0.0, 2.0 * row.pdf_l1 - percentile(samples, 0.975));
+    row.pdf_l1_hi = std::max(0.0, 2.0 * row.pdf_l1 - percentile(samples, 0.025));
     // Mean velocity: Welch interval of the relative difference.
     row.mean_u = a.mean_u;
     const double ratio = a.mean_u / r.mean_u;

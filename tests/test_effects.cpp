@@ -1,0 +1,100 @@
+// Only the effects a scene calls for (issue 6): an effect switched off changes
+// nothing, the extensions switched on change the result, and the templated kernels
+// compute exactly what a hand-written kernel without the missing effects computes.
+#include <gtest/gtest.h>
+
+#include "bench/handwritten_kernels.hpp"
+#include "engine/forces.hpp"
+#include "engine/integrator.hpp"
+#include "engine/simulation.hpp"
+
+using namespace bedload;
+
+namespace {
+
+// The table-1 single particle for `steps` steps; returns its final (x, y, u, v).
+std::array<double, 4> single_run(const Scene& s, std::uint64_t steps) {
+    Engine e(s, StreamDomain::particle, 1, 0.0);
+    e.state().resting[0] = 1;
+    e.state().y[0] = 0.5 * s.sediment.diameter;
+    for (std::uint64_t k = 0; k < steps; ++k) e.step(k, true);
+    EXPECT_GT(e.contacts().counters().bed_impacts, 10u);
+    return {e.state().x[0], e.state().y[0], e.state().u[0], e.state().v[0]};
+}
+
+Scene table1() {
+    Scene s;
+    s.effects = Effects{};
+    return s;
+}
+
+}  // namespace
+
+TEST(Effects, LiftOffEqualsLiftWithCoefficientZeroAndLiftOnChangesTheRun) {
+    const Scene off = table1();
+    Scene zero = off, on = off;
+    zero.effects.lift = on.effects.lift = true;
+    zero.lift.coefficient = 0.0;
+    on.lift.coefficient = 0.2;
+    const auto a = single_run(off, 3000), b = single_run(zero, 3000), c = single_run(on, 3000);
+    // Equal to rounding, not bitwise: GCC contracts a * b + c into FMAs (-ffp-contract=fast,
+    // its C++ default) differently in each kernel instantiation.
+    for (int q = 0; q < 4; ++q) EXPECT_NEAR(a[q], b[q], 1e-12 * (1 + std::abs(a[q]))) << q;
+    EXPECT_GT(std::abs(a[0] - c[0]), 10 * off.sediment.diameter) << "lift must change the run";
+}
+
+TEST(Effects, TurbulenceOffEqualsZeroIntensityAndTurbulenceOnChangesTheRun) {
+    // The fixed sequence of rebound angles draws nothing from the particle's random stream,
+    // so the fluctuations are the only random draws.
+    Scene off = table1();
+    off.bed.model = BedModel::sequence;
+    off.bed.alpha_sequence_deg = {12, 20, 8, 16};
+    Scene zero = off, on = off;
+    zero.effects.turbulence = on.effects.turbulence = true;
+    zero.turbulence.intensity_u = zero.turbulence.intensity_v = 0.0;
+    const auto a = single_run(off, 3000), b = single_run(zero, 3000), c = single_run(on, 3000);
+    for (int q = 0; q < 4; ++q) EXPECT_NEAR(a[q], b[q], 1e-12 * (1 + std::abs(a[q]))) << q;
+    EXPECT_GT(std::abs(a[0] - c[0]), 10 * off.sediment.diameter);
+}
+
+TEST(Effects, AddedMassOffEqualsCoefficientZero) {
+    Scene off = table1(), zero = table1();
+    off.effects.added_mass = false;
+    zero.sediment.added_mass_coefficient = 0.0;
+    EXPECT_EQ(single_run(off, 2000), single_run(zero, 2000));
+}
+
+namespace {
+template <class Hand>
+void expect_same_bits(bool drag, bool gravity) {
+    Scene s = table1();
+    s.effects.drag = drag;
+    s.effects.gravity = gravity;
+    const Physics p(s);
+    const Dynamics dyn = select_dynamics(s);
+    ParticleArrays a;
+    a.resize(64);
+    std::uint64_t draws = 0;
+    Stream rng{2, StreamDomain::placement, 0, &draws};
+    for (std::size_t i = 0; i < 64; ++i) {
+        a.x[i] = rng.uniform(0, 0.2);
+        a.y[i] = rng.uniform(0.002, 0.03);
+        a.u[i] = rng.uniform(0, 1.2);
+        a.v[i] = rng.uniform(-0.4, 0.4);
+    }
+    a.resting[5] = 1;
+    ParticleArrays b = a;
+    dyn.advance(p, dyn.rk45, a, s.numerics.dt);
+    handwritten::advance_rk4(Hand{p}, b, s.numerics.dt);
+    EXPECT_EQ(a.x_end, b.x_end);
+    EXPECT_EQ(a.y_end, b.y_end);
+    EXPECT_EQ(a.u_end, b.u_end);
+    EXPECT_EQ(a.v_end, b.v_end);
+}
+}  // namespace
+
+TEST(Effects, TemplatedKernelsEqualHandWrittenKernelsWithoutTheMissingEffects) {
+    expect_same_bits<handwritten::DragGravity>(true, true);
+    expect_same_bits<handwritten::DragOnly>(true, false);
+    expect_same_bits<handwritten::GravityOnly>(false, true);
+}
