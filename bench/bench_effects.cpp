@@ -18,6 +18,10 @@
 #include "engine/rng.hpp"
 #include "engine/simulation.hpp"
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 using namespace bedload;
 
 namespace {
@@ -87,7 +91,22 @@ Scene forces_scene(bool drag, bool gravity) {
     return s;
 }
 
+// Both kernels of a pair run on one thread: the engine's kernel would otherwise spread
+// over OpenMP threads above 4096 particles, and the comparison is of the code.
+struct OneThread {
+#ifdef _OPENMP
+    int saved = omp_get_max_threads();
+    OneThread() {
+        omp_set_num_threads(1);
+    }
+    ~OneThread() {
+        omp_set_num_threads(saved);
+    }
+#endif
+};
+
 void templated_kernel(benchmark::State& state, bool drag, bool gravity) {
+    const OneThread one;
     const int n = int(state.range(0));
     const Scene s = forces_scene(drag, gravity);
     const Physics p(s);
@@ -104,6 +123,7 @@ void templated_kernel(benchmark::State& state, bool drag, bool gravity) {
 
 template <class Accel>
 void handwritten_kernel(benchmark::State& state, bool drag, bool gravity) {
+    const OneThread one;
     const int n = int(state.range(0));
     const Scene s = forces_scene(drag, gravity);
     const Physics p(s);

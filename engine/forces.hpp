@@ -56,8 +56,13 @@ struct Acceleration {
     inline void operator()(double y, double u, double v, double fu, double fv, double& ax,
                            double& ay) const {
         const LinearForm f = linear(y, u, v, fu, fv);
-        ax = f.fx - f.k * u;
-        ay = f.fy - f.k * v;
+        if constexpr (Drag) {
+            ax = f.fx - f.k * u;
+            ay = f.fy - f.k * v;
+        } else {  // k = 0: without this branch 0 * u stays in the kernel (NaN rules)
+            ax = f.fx;
+            ay = f.fy;
+        }
     }
 };
 
