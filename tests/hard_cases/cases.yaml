@@ -81,15 +81,16 @@ cases:
     max_events_in_step: 17
     min_y_d: 0.4999999
   - case: exact_contact
+    description: 0.2 s; longer, the pair meets again across the periodic boundary
     scene: exact_contact.yaml
-    steps: {short: 100, long: 10000}
+    steps: {short: 100, long: 100}
     min_collisions: 1
     max_collisions: 1
     total_momentum_tolerance: 1.0e-15
   - case: exact_contact_paper
     scene: exact_contact.yaml
     set: [numerics.collision_timing=paper]
-    steps: {short: 100, long: 10000}
+    steps: {short: 100, long: 100}
     min_collisions: 1
     max_collisions: 1
     total_momentum_tolerance: 1.0e-15
