@@ -13,6 +13,7 @@ void register_study(CLI::App& app);
 #ifdef BEDLOAD_HAS_render
 void register_render(CLI::App& app);
 #endif
+void register_report(CLI::App& app);  // when report/ is built (BEDLOAD_HAS_report)
 
 // The `inspect` JSON object of a run file (the contract of spec 4).
 nlohmann::ordered_json inspect_json(const std::string& run_path);

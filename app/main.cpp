@@ -18,6 +18,9 @@ int main(int argc, char** argv) {
 #ifdef BEDLOAD_HAS_render
     bedload::app::register_render(app);
 #endif
+#ifdef BEDLOAD_HAS_report
+    bedload::app::register_report(app);
+#endif
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
