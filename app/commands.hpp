@@ -9,6 +9,7 @@ namespace bedload::app {
 void register_run(CLI::App& app);
 void register_validate(CLI::App& app);
 void register_inspect(CLI::App& app);
+void register_study(CLI::App& app);
 #ifdef BEDLOAD_HAS_render
 void register_render(CLI::App& app);
 #endif
