@@ -44,6 +44,11 @@ pipeline: $(PIPELINE)
 test: $(BIN)
 	cd $(BUILD) && ctest --output-on-failure -j$(JOBS)
 
+# Google Benchmark: items/s = particle-steps/s (frames/s for the renderer).
+bench: $(BIN)
+	@mkdir -p $(OUT)/bench
+	$(BUILD)/bin/bedload_bench --benchmark_out=$(OUT)/bench/bench.json --benchmark_out_format=json
+
 clean:
 	rm -rf $(BUILD) $(OUT)
 
