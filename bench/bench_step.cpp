@@ -54,7 +54,13 @@ void GroupRun_table1(benchmark::State& state) {
     }
     state.SetItemsProcessed(std::int64_t(particle_steps));
 }
-BENCHMARK(GroupRun_table1)->ArgName("timing")->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(GroupRun_table1)
+    ->ArgName("timing")
+    ->Arg(0)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // A group at the table-1 density (8 particles per 0.21 m) scaled to N, started from
 // saltating states; steps after a 100-step spin-up. Arg 1 = 1 for the all-pairs oracle.
@@ -89,15 +95,20 @@ void StepOrdered(benchmark::State& state) {
     state.SetItemsProcessed(std::int64_t(state.iterations()) * n);
     state.counters["N"] = n;
     state.counters["dt_s"] = s.numerics.dt;
-    state.counters["collisions_per_step"] = benchmark::Counter(
-        double(e.contacts().counters().particle_collisions) / double(k), benchmark::Counter::kDefaults);
+    state.counters["collisions_per_step"] =
+        benchmark::Counter(double(e.contacts().counters().particle_collisions) / double(k),
+                           benchmark::Counter::kDefaults);
 }
 BENCHMARK(StepOrdered)
     ->ArgNames({"N", "all_pairs"})
-    ->Args({10, 0})->Args({10, 1})
-    ->Args({100, 0})->Args({100, 1})
-    ->Args({1000, 0})->Args({1000, 1})
-    ->Args({10000, 0})->Args({10000, 1})
+    ->Args({10, 0})
+    ->Args({10, 1})
+    ->Args({100, 0})
+    ->Args({100, 1})
+    ->Args({1000, 0})
+    ->Args({1000, 1})
+    ->Args({10000, 0})
+    ->Args({10000, 1})
     ->Args({100000, 0})
     ->UseRealTime();
 
