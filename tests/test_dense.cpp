@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "engine/simulation.hpp"
+#include "tests/scenes.hpp"
 
 using namespace bedload;
 
@@ -70,15 +71,7 @@ TEST(DenseTiming, BedContactOnTheParabolaAndTheFlightAfterItAreExact) {
 
 TEST(DenseTiming, AgreesWithOrderedTimingForStraightMotion) {
     auto collision_time = [](CollisionTiming timing) {
-        Scene s;
-        s.mode = Mode::group;
-        s.flow.u_star = 0.0;
-        s.effects = Effects{};
-        s.effects.drag = s.effects.added_mass = s.effects.gravity = false;
-        s.effects.bed_rebound = s.effects.stopping = false;
-        s.effects.particle_collisions = s.effects.periodic_x = true;
-        s.numerics.collision_timing = timing;
-        s.domain.length = 0.1;
+        const Scene s = test::free_flight(timing, {});
         Engine e(s, StreamDomain::particle, 2, 0.1);
         auto& st = e.state();
         st.x = {0.05, 0.05 + 1.3 * d};
