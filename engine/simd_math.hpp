@@ -1,0 +1,28 @@
+// Vector math for the inner loops: glibc's libmvec provides SIMD variants of log,
+// exp and expm1 (within 4 ulp), but <math.h> declares them only under -ffast-math.
+// Declaring them here, with -fno-math-errno, lets `#pragma omp simd` loops call
+// _ZGVeN8v_log and friends instead of the scalar function.
+//
+// Determinism: the vector and scalar variants may differ in the last bit, so a loop
+// that uses them must give every particle the same code path, whatever the thread
+// split: see kSimdLanes and for_each_block in integrator.cpp.
+#pragma once
+#include <cmath>
+#include <cstddef>
+
+extern "C" {
+#pragma omp declare simd notinbranch
+extern double log(double) noexcept;
+#pragma omp declare simd notinbranch
+extern double exp(double) noexcept;
+#pragma omp declare simd notinbranch
+extern double expm1(double) noexcept;
+}
+
+namespace bedload {
+
+// Particles are integrated in blocks of this many lanes (a 512-bit vector of doubles).
+// A partial last block is padded, so no particle ever takes a scalar remainder loop.
+inline constexpr std::size_t kSimdLanes = 8;
+
+}  // namespace bedload
