@@ -1,11 +1,12 @@
 // Hand-written force-and-integration kernels, each for a build that never had the
 // effects it leaves out: no template, no flag, the arithmetic written out. They
 // repeat the templated kernel's operations in the same order, so both give the same
-// bits (tests/test_effects.cpp) and the benchmark compares only their speed.
+// result to a few ulp (tests/test_effects.cpp) and the benchmark compares only speed.
 #pragma once
 #include <cmath>
 
 #include "engine/physics.hpp"
+#include "engine/simd_math.hpp"
 #include "engine/state.hpp"
 
 namespace bedload::handwritten {
@@ -22,6 +23,8 @@ inline void advance_rk4(const Accel& accel, ParticleArrays& s, double dt) {
     double* __restrict ye = s.y_end.data();
     double* __restrict ue = s.u_end.data();
     double* __restrict ve = s.v_end.data();
+    // One vector loop of the engine's width, so the same vector log is called.
+#pragma omp simd simdlen(kSimdLanes)
     for (std::size_t i = 0; i < n; ++i) {
         const double h2 = 0.5 * dt;
         double ax1, ay1, ax2, ay2, ax3, ay3, ax4, ay4;

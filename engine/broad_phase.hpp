@@ -1,7 +1,10 @@
 // Broad phase: which particles can touch within this step. The bed-load layer is
-// a few d high and long in x, so particles are kept sorted by x (nearly sorted
-// from one step to the next, so insertion sort costs O(N)) and a query is a
-// binary search plus a scan of the window. `all_pairs` is the test oracle.
+// a few d high and long in x, so particles are kept sorted by x: nearly sorted from
+// one step to the next, so insertion sort costs O(N). Two queries:
+//  - sweep_pairs: every pair closer in x than a reach, by a forward scan from each
+//    particle's place in the order (no search, cache-friendly), each pair once;
+//  - for_each_in: the particles in an x window, by binary search (after a contact).
+// `all_pairs` is the test oracle and the benchmark's baseline.
 #pragma once
 #include <algorithm>
 #include <cstdint>
@@ -22,21 +25,55 @@ class BroadPhase {
         if (order_.size() != n) {
             order_.resize(n);
             for (std::size_t i = 0; i < n; ++i) order_[i] = std::uint32_t(i);
+            keys_.resize(n);
         }
-        // Insertion sort on the previous order: O(N) when nearly sorted.
+        // Insertion sort on the previous order, ties by index: O(N) when nearly sorted.
+        for (std::size_t k = 0; k < n; ++k) keys_[k] = x[order_[k]];
         for (std::size_t k = 1; k < n; ++k) {
             const std::uint32_t id = order_[k];
-            const double key = x[id];
+            const double key = keys_[k];
             std::size_t m = k;
-            while (m > 0 &&
-                   (x[order_[m - 1]] > key || (x[order_[m - 1]] == key && order_[m - 1] > id))) {
+            while (m > 0 && (keys_[m - 1] > key || (keys_[m - 1] == key && order_[m - 1] > id))) {
                 order_[m] = order_[m - 1];
+                keys_[m] = keys_[m - 1];
                 --m;
             }
             order_[m] = id;
+            keys_[m] = key;
         }
-        keys_.resize(n);
-        for (std::size_t k = 0; k < n; ++k) keys_[k] = x[order_[k]];
+    }
+
+    std::size_t size() const { return order_.size(); }
+
+    // Whether sweep_pairs must visit every pair: the oracle, or a domain so short that
+    // a reach of `window` could meet the same neighbour on both sides.
+    bool sweeps_all(double window) const {
+        return all_pairs_ || (periodic_.enabled && 2.0 * window >= periodic_.length);
+    }
+
+    // For the sorted places k in [k_begin, k_end): calls f(k, m, shift) for every place m
+    // whose start x lies at most limit(k) ahead of x at k, on its nearest image (x_m +
+    // shift), so each pair closer than the largest reach is met once, from its upstream
+    // member. `window` bounds limit(k) - x_k.
+    template <class Limit, class F>
+    void sweep_pairs(std::size_t k_begin, std::size_t k_end, double window, Limit&& limit,
+                     F&& f) const {
+        const std::size_t n = order_.size();
+        if (sweeps_all(window)) {
+            for (std::size_t k = k_begin; k < k_end; ++k)
+                for (std::size_t m = k + 1; m < n; ++m)
+                    f(k, m, periodic_.image_shift(keys_[k], keys_[m]));
+            return;
+        }
+        const double len = periodic_.enabled ? periodic_.length : 0.0;
+        for (std::size_t k = k_begin; k < k_end; ++k) {
+            const double stop = limit(k);
+            std::size_t m = k + 1;
+            for (; m < n && keys_[m] <= stop; ++m) f(k, m, 0.0);
+            if (m < n || !periodic_.enabled) continue;
+            // Past x = L: the images of the first particles, up to (not including) k.
+            for (m = 0; m < k && keys_[m] + len <= stop; ++m) f(k, m, len);
+        }
     }
 
     // Calls f(j) for every particle whose start x lies in [lo, hi], periodic images included.
@@ -56,6 +93,7 @@ class BroadPhase {
     }
 
     const std::vector<std::uint32_t>& order() const { return order_; }
+    const std::vector<double>& keys() const { return keys_; }
     bool all_pairs() const { return all_pairs_; }
 
   private:

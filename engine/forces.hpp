@@ -21,7 +21,8 @@ struct Acceleration {
 
     // The fluid velocity the particle sees: the log law plus, with turbulence, the
     // particle's own random-walk fluctuation (fu, fv); V = 0 otherwise.
-    inline void fluid(double y, double fu, double fv, double& ux, double& uy) const {
+    [[gnu::always_inline]] inline void fluid(double y, double fu, double fv, double& ux,
+                                             double& uy) const {
         ux = p.flow.velocity(y);
         uy = 0.0;
         if constexpr (Turbulence) {
@@ -30,7 +31,8 @@ struct Acceleration {
         }
     }
 
-    inline LinearForm linear(double y, double u, double v, double fu, double fv) const {
+    [[gnu::always_inline]] inline LinearForm linear(double y, double u, double v, double fu,
+                                                    double fv) const {
         LinearForm out{0.0, 0.0, 0.0};
         if constexpr (Drag) {
             // C_D = C_D_inf + 24/Re gives k = 3 (C_D_inf |w| + 24 nu/d) / (4 (s+C_M) d): finite at
@@ -53,8 +55,8 @@ struct Acceleration {
     }
 
     // a(y, u, v) for a particle at height y with velocity (u, v).
-    inline void operator()(double y, double u, double v, double fu, double fv, double& ax,
-                           double& ay) const {
+    [[gnu::always_inline]] inline void operator()(double y, double u, double v, double fu,
+                                                  double fv, double& ax, double& ay) const {
         const LinearForm f = linear(y, u, v, fu, fv);
         if constexpr (Drag) {
             ax = f.fx - f.k * u;

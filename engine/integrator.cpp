@@ -1,6 +1,10 @@
 #include "engine/integrator.hpp"
 
+#include <atomic>
+
 #include "engine/forces.hpp"
+#include "engine/parallel.hpp"
+#include "engine/simd_math.hpp"
 
 namespace bedload {
 
@@ -18,42 +22,101 @@ inline void step_particle(const Accel& accel, const Rk45Control& c, double fu, d
     }
 }
 
+// `count` particles (a multiple of kSimdLanes) through a fixed step, as one vector loop
+// calling libmvec's log. The scalar remainder loop the compiler adds never runs, and the
+// function is not inlined, so full and padded blocks run the very same instructions.
+template <IntegratorKind Kind, bool Turbulence, class Accel>
+[[gnu::noinline]] std::size_t advance_block(
+    const Accel accel, double dt, const double* __restrict x, const double* __restrict y,
+    const double* __restrict u, const double* __restrict v, const double* __restrict fu,
+    const double* __restrict fv, const std::uint8_t* __restrict resting, double* __restrict xe,
+    double* __restrict ye, double* __restrict ue, double* __restrict ve, std::size_t count) {
+    double diverged = 0.0;  // a double: GCC 12 vectorises this reduction, not an integer one
+#pragma omp simd simdlen(kSimdLanes) reduction(+ : diverged)
+    for (std::size_t k = 0; k < count; ++k) {
+        double xi = x[k], yi = y[k], ui = u[k], vi = v[k];
+        double fui = 0.0, fvi = 0.0;
+        if constexpr (Turbulence) fui = fu[k], fvi = fv[k];
+        integrate_one<Kind>(accel, fui, fvi, dt, xi, yi, ui, vi);
+        const bool rest = resting[k] != 0;  // resting particles stay put
+        xe[k] = rest ? x[k] : xi;
+        ye[k] = rest ? y[k] : yi;
+        ue[k] = rest ? 0.0 : ui;
+        ve[k] = rest ? 0.0 : vi;
+        diverged += within_step_bounds(dt, x[k], y[k], xi, yi, ui, vi) ? 0.0 : 1.0;
+    }
+    return std::size_t(diverged);
+}
+
 template <IntegratorKind Kind, bool Drag, bool Gravity, bool Lift, bool Turbulence>
 struct Kernel {
     using Accel = Acceleration<Drag, Gravity, Lift, Turbulence>;
 
-    static void advance(const Physics& p, const Rk45Control& c, ParticleArrays& s, double dt) {
+    static std::size_t advance(const Physics& p, const Rk45Control& c, ParticleArrays& s,
+                               double dt) {
         const Accel accel{p};
         const std::size_t n = s.size();
-        const double* __restrict x = s.x.data();
-        const double* __restrict y = s.y.data();
-        const double* __restrict u = s.u.data();
-        const double* __restrict v = s.v.data();
-        const double* __restrict fu = s.fluct_u.data();
-        const double* __restrict fv = s.fluct_v.data();
-        double* __restrict xe = s.x_end.data();
-        double* __restrict ye = s.y_end.data();
-        double* __restrict ue = s.u_end.data();
-        double* __restrict ve = s.v_end.data();
-        double* __restrict h = s.substep.data();
-#pragma omp parallel for schedule(static) if (n > 32768)
-        for (std::size_t i = 0; i < n; ++i) {
-            double xi = x[i], yi = y[i], ui = u[i], vi = v[i];
-            double fui = 0.0, fvi = 0.0;
-            if constexpr (Turbulence) fui = fu[i], fvi = fv[i];
-            step_particle<Kind>(accel, c, fui, fvi, dt, h[i], xi, yi, ui, vi);
-            xe[i] = xi;
-            ye[i] = yi;
-            ue[i] = ui;
-            ve[i] = vi;
-        }
-        for (std::size_t i = 0; i < n; ++i)
-            if (s.resting[i]) {
-                xe[i] = x[i];
-                ye[i] = y[i];
-                ue[i] = 0.0;
-                ve[i] = 0.0;
+        if constexpr (Kind == IntegratorKind::rk45) {
+            // Adaptive substeps differ per particle: one particle at a time.
+            std::atomic<std::size_t> diverged{0};
+            for_chunks(n, [&](std::size_t first, std::size_t last) {
+                for (std::size_t i = first; i < last; ++i) {
+                    double xi = s.x[i], yi = s.y[i], ui = s.u[i], vi = s.v[i];
+                    double fui = 0.0, fvi = 0.0;
+                    if constexpr (Turbulence) fui = s.fluct_u[i], fvi = s.fluct_v[i];
+                    if (!s.resting[i])
+                        integrate_rk45(accel, c, fui, fvi, dt, s.substep[i], xi, yi, ui, vi);
+                    s.x_end[i] = xi;
+                    s.y_end[i] = yi;
+                    s.u_end[i] = s.resting[i] ? 0.0 : ui;
+                    s.v_end[i] = s.resting[i] ? 0.0 : vi;
+                    if (!within_step_bounds(dt, s.x[i], s.y[i], xi, yi, ui, vi)) ++diverged;
+                }
+            });
+            return diverged.load();
+        } else {
+            (void)c;
+            const double* fu = Turbulence ? s.fluct_u.data() : nullptr;
+            const double* fv = Turbulence ? s.fluct_v.data() : nullptr;
+            const std::size_t full = n / kSimdLanes, in_blocks = full * kSimdLanes;
+            std::atomic<std::size_t> diverged{0};
+            for_chunks(in_blocks, [&](std::size_t o, std::size_t last) {
+                diverged += advance_block<Kind, Turbulence>(
+                    accel, dt, &s.x[o], &s.y[o], &s.u[o], &s.v[o], fu ? fu + o : nullptr,
+                    fv ? fv + o : nullptr, &s.resting[o], &s.x_end[o], &s.y_end[o], &s.u_end[o],
+                    &s.v_end[o], last - o);
+            });
+            const std::size_t rest = n - full * kSimdLanes;
+            if (rest > 0) {
+                // The last, partial block, padded with resting particles one d above the bed.
+                alignas(64) double in[6][kSimdLanes] = {}, out[4][kSimdLanes];
+                std::uint8_t resting[kSimdLanes];
+                for (std::size_t k = 0; k < kSimdLanes; ++k) {
+                    const std::size_t i = full * kSimdLanes + k;
+                    const bool real = k < rest;
+                    in[0][k] = real ? s.x[i] : 0.0;
+                    in[1][k] = real ? s.y[i] : p.d;
+                    in[2][k] = real ? s.u[i] : 0.0;
+                    in[3][k] = real ? s.v[i] : 0.0;
+                    if constexpr (Turbulence) {
+                        in[4][k] = real ? s.fluct_u[i] : 0.0;
+                        in[5][k] = real ? s.fluct_v[i] : 0.0;
+                    }
+                    resting[k] = real ? s.resting[i] : 1;
+                }
+                diverged += advance_block<Kind, Turbulence>(accel, dt, in[0], in[1], in[2], in[3],
+                                                            in[4], in[5], resting, out[0], out[1],
+                                                            out[2], out[3], kSimdLanes);
+                for (std::size_t k = 0; k < rest; ++k) {
+                    const std::size_t i = full * kSimdLanes + k;
+                    s.x_end[i] = out[0][k];
+                    s.y_end[i] = out[1][k];
+                    s.u_end[i] = out[2][k];
+                    s.v_end[i] = out[3][k];
+                }
             }
+            return diverged.load();
+        }
     }
 
     static void step_one(const Physics& p, const Rk45Control& c, const ParticleArrays& s,

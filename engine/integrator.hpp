@@ -12,17 +12,18 @@ namespace bedload {
 struct Physics;
 
 // phi1(z) = (1 - e^-z)/z and phi2(z) = (z - 1 + e^-z)/z^2, accurate down to z = 0.
-inline double phi1(double z) {
+[[gnu::always_inline]] inline double phi1(double z) {
     return std::abs(z) < 1e-4 ? 1.0 - z / 2.0 + z * z / 6.0 : -std::expm1(-z) / z;
 }
-inline double phi2(double z) {
+[[gnu::always_inline]] inline double phi2(double z) {
     return std::abs(z) < 1e-3 ? 0.5 - z / 6.0 + z * z / 24.0 : (z + std::expm1(-z)) / (z * z);
 }
 
 // One fixed step of (x, y, u, v)' = (u, v, a(y, u, v)).
 template <IntegratorKind Kind, class Accel>
-inline void integrate_one(const Accel& accel, double fu, double fv, double dt, double& x, double& y,
-                          double& u, double& v) {
+[[gnu::always_inline]] inline void integrate_one(const Accel& accel, double fu, double fv,
+                                                 double dt, double& x, double& y, double& u,
+                                                 double& v) {
     if constexpr (Kind == IntegratorKind::euler) {
         double ax, ay;
         accel(y, u, v, fu, fv, ax, ay);
@@ -150,8 +151,18 @@ inline int integrate_rk45(const Accel& accel, const Rk45Control& c, double fu, d
     return substeps;
 }
 
+// A step that leaves these bounds has diverged (stiff drag), and is caught before the
+// contact stages see it: 1000 m/s is far above any bed-load speed.
+inline bool within_step_bounds(double dt, double x0, double y0, double x, double y, double u,
+                               double v) {
+    constexpr double limit = 1e3;  // [m/s]
+    return std::abs(u) < limit && std::abs(v) < limit && std::abs(x - x0) < limit * dt &&
+           std::abs(y - y0) < limit * dt;
+}
+
 // Advances every particle from (x, y, u, v) to (x_end, ...); resting particles stay put.
-using AdvanceFn = void (*)(const Physics&, const Rk45Control&, ParticleArrays&, double dt);
+// Returns how many particles left within_step_bounds (0 unless the step diverged).
+using AdvanceFn = std::size_t (*)(const Physics&, const Rk45Control&, ParticleArrays&, double dt);
 // The same for one particle i starting from the given state (dense contact timing).
 using StepOneFn = void (*)(const Physics&, const Rk45Control&, const ParticleArrays&, std::size_t i,
                            double dt, double& x, double& y, double& u, double& v);

@@ -5,6 +5,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
+
+#include "engine/parallel.hpp"
 
 namespace bedload {
 
@@ -32,26 +35,15 @@ ContactScheduler::ContactScheduler(const Scene& scene, const Physics& physics,
       bed_on_(scene.effects.bed_rebound),
       pairs_on_(scene.effects.particle_collisions),
       paper_mode_(scene.numerics.collision_timing == CollisionTiming::paper),
-      dense_mode_(scene.numerics.collision_timing == CollisionTiming::dense) {}
+      dense_mode_(scene.numerics.collision_timing == CollisionTiming::dense) {
+    found_.resize(std::size_t(max_threads()));
+}
 
 void ContactScheduler::begin_step(ParticleArrays& s, double t, std::vector<Event>& events) {
     const std::size_t n = s.size();
     const double d = physics_.d;
     auto t_start = Clock::now();
-    if (pairs_on_) {
-        broad_.build(s.x, periodic_);
-        // Residual overlap left by the previous step (a check, spec 3).
-        for (std::uint32_t i = 0; i < n; ++i) {
-            if (s.resting[i]) continue;
-            broad_.for_each_in(s.x[i] - d, s.x[i] + d, [&](std::uint32_t j) {
-                if (j <= i || s.resting[j]) return;
-                const double dx = s.x[i] - s.x[j] - periodic_.image_shift(s.x[i], s.x[j]);
-                const double dy = s.y[i] - s.y[j];
-                const double gap = d - std::sqrt(dx * dx + dy * dy);
-                counters_.max_overlap = std::max(counters_.max_overlap, gap);
-            });
-        }
-    }
+    if (pairs_on_) broad_.build(s.x, periodic_);
     pair_seconds_ += seconds_since(t_start);
     t_start = Clock::now();
     // Relaunch stopped particles with the pick-up velocity, unless that would overlap.
@@ -84,15 +76,41 @@ void ContactScheduler::begin_step(ParticleArrays& s, double t, std::vector<Event
     bed_seconds_ += seconds_since(t_start);
 }
 
-void ContactScheduler::grow_hull(std::uint32_t i) {
-    const Extent box = extent(seg_[i], seg_[i].r0);
-    hull_lo_[i] = std::min(hull_lo_[i], box.x_lo);
-    hull_hi_[i] = std::max(hull_hi_[i], box.x_hi);
+Segment ContactScheduler::chord(const ParticleArrays& s, std::uint32_t i) const {
+    return Segment::chord(Vec2(s.x[i], s.y[i]), Vec2(s.x_end[i], s.y_end[i]), Vec2(s.u[i], s.v[i]),
+                          Vec2(s.u_end[i], s.v_end[i]));
 }
 
-void ContactScheduler::schedule_bed(ParticleArrays& s, std::uint32_t i) {
+std::size_t ContactScheduler::touch(const ParticleArrays& s, std::uint32_t i) {
+    if (path_of_[i] >= 0) return std::size_t(path_of_[i]);
+    Path p;
+    p.seg = chord(s, i);
+    p.lo = std::min(s.x[i], s.x_end[i]);
+    p.hi = std::max(s.x[i], s.x_end[i]);
+    path_of_[i] = std::int32_t(paths_.size());
+    paths_.push_back(p);
+    touched_.push_back(i);
+    return paths_.size() - 1;
+}
+
+void ContactScheduler::replace_path(ParticleArrays& s, std::uint32_t i, const Segment& seg) {
+    Path& p = paths_[touch(s, i)];
+    p.seg = seg;
+    ++p.version;
+    const Extent box = extent(seg, seg.r0);
+    p.lo = std::min(p.lo, box.x_lo);
+    p.hi = std::max(p.hi, box.x_hi);
+}
+
+void ContactScheduler::push(const Candidate& c) {
+    heap_.push_back(c);
+    std::push_heap(heap_.begin(), heap_.end(), std::greater<Candidate>());
+}
+
+void ContactScheduler::schedule_bed(ParticleArrays& s, std::uint32_t i,
+                                    std::vector<Candidate>& out) {
     if (!bed_on_ || s.resting[i]) return;
-    const Segment& sg = seg_[i];
+    const Segment sg = path(s, i);
     const double level = bed_.contact_level;
     if (extent(sg, sg.r0).y_lo > level) return;
     Stream rng = stream(s, i);
@@ -107,14 +125,14 @@ void ContactScheduler::schedule_bed(ParticleArrays& s, std::uint32_t i) {
     const BedPatch patch{s.patch_origin[i], s.id[i], s.patch_count[i]};
     const BedContact hit = find_bed_contact(bed_, sg, sg.r0, &patch, rng, s.patch_count[i]);
     if (hit.r < 0.0) return;
-    Candidate c{hit.r, 0, i, i, version_[i], version_[i], hit};
-    heap_.push_back(c);
-    std::push_heap(heap_.begin(), heap_.end(), std::greater<Candidate>());
+    const std::uint32_t v = version(i);
+    out.push_back(Candidate{hit.r, 0, i, i, v, v, hit});
 }
 
-void ContactScheduler::schedule_pair(const ParticleArrays& s, std::uint32_t i, std::uint32_t j) {
-    const Segment& si = seg_[i];
-    const Segment& sj = seg_[j];
+void ContactScheduler::schedule_pair(const ParticleArrays& s, std::uint32_t i, std::uint32_t j,
+                                     std::vector<Candidate>& out) const {
+    const Segment si = path(s, i);
+    const Segment sj = path(s, j);
     const Vec2 shift(periodic_.image_shift(s.x[i], s.x[j]), 0.0);
     if (paper_mode_) {
         // Eq. 5 at the end of the step, and at most one collision per pair per step.
@@ -129,19 +147,23 @@ void ContactScheduler::schedule_pair(const ParticleArrays& s, std::uint32_t i, s
     const Vec2 normal = (si.position(r) - sj.position(r) - shift).normalized();
     if (paper_mode_ && !approaching(si.velocity(r), sj.velocity(r), normal)) return;
     Candidate c{r, 1, std::min(i, j), std::max(i, j), 0, 0, {}};
-    c.version_i = version_[c.i];
-    c.version_j = version_[c.j];
-    heap_.push_back(c);
-    std::push_heap(heap_.begin(), heap_.end(), std::greater<Candidate>());
+    c.version_i = version(c.i);
+    c.version_j = version(c.j);
+    out.push_back(c);
 }
 
 void ContactScheduler::schedule_particle(ParticleArrays& s, std::uint32_t i) {
-    schedule_bed(s, i);
-    if (!pairs_on_ || s.resting[i]) return;
-    const double reach = physics_.d + max_excursion_;
-    broad_.for_each_in(hull_lo_[i] - reach, hull_hi_[i] + reach, [&](std::uint32_t j) {
-        if (j != i && !s.resting[j]) schedule_pair(s, i, j);
-    });
+    std::vector<Candidate>& found = found_[0];
+    found.clear();
+    schedule_bed(s, i, found);
+    if (pairs_on_ && !s.resting[i]) {
+        const double reach = physics_.d + max_excursion_;
+        broad_.for_each_in(hull_lo(s, i) - reach, hull_hi(s, i) + reach, [&](std::uint32_t j) {
+            if (j != i && !s.resting[j]) schedule_pair(s, i, j, found);
+        });
+    }
+    for (const Candidate& c : found) push(c);
+    found.clear();
 }
 
 Segment ContactScheduler::restart(const ParticleArrays& s, std::uint32_t i, double r, const Vec2& p,
@@ -161,13 +183,10 @@ Segment ContactScheduler::restart(const ParticleArrays& s, std::uint32_t i, doub
 void ContactScheduler::apply_bed(ParticleArrays& s, const Candidate& c,
                                  std::vector<Event>& events) {
     const std::uint32_t i = c.i;
-    Segment& sg = seg_[i];
-    const Vec2 v_in = sg.velocity(c.r);
+    const Vec2 v_in = path(s, i).velocity(c.r);
     if (c.bed.separating) {
         // Continue from here at the interpolated velocity, which leaves the grain.
-        sg = restart(s, i, c.r, c.bed.position, v_in);
-        ++version_[i];
-        grow_hull(i);
+        replace_path(s, i, restart(s, i, c.r, c.bed.position, v_in));
         return;
     }
     Vec2 v_out = rebound_velocity(v_in, c.bed.virtual_rebound_angle, bed_.e, bed_.f);
@@ -184,24 +203,22 @@ void ContactScheduler::apply_bed(ParticleArrays& s, const Candidate& c,
         events.push_back(
             Event{t, EventKind::stop, std::int32_t(i), -1, c.bed.position.x(), c.bed.position.y()});
         s.resting[i] = 1;
-        sg = Segment::straight(c.bed.position, Vec2::Zero(), c.r, dt_);
+        replace_path(s, i, Segment::straight(c.bed.position, Vec2::Zero(), c.r, dt_));
     } else {
-        if (++bed_contacts_[i] > kMaxBedContactsPerStep) {
+        if (++paths_[touch(s, i)].bed_contacts > kMaxBedContactsPerStep) {
             // Endless tiny bounces in a hollow (possible only without `stopping`): come to rest.
             ++counters_.pinned;
             v_out = Vec2::Zero();
         }
-        sg = restart(s, i, c.r, c.bed.position, v_out);
+        replace_path(s, i, restart(s, i, c.r, c.bed.position, v_out));
     }
-    ++version_[i];
-    grow_hull(i);
 }
 
 void ContactScheduler::apply_pair(ParticleArrays& s, const Candidate& c,
                                   std::vector<Event>& events) {
     const std::uint32_t i = c.i, j = c.j;
-    Segment& si = seg_[i];
-    Segment& sj = seg_[j];
+    const Segment si = path(s, i);
+    const Segment sj = path(s, j);
     const double shift = periodic_.image_shift(s.x[i], s.x[j]);
     const Vec2 pi = si.position(c.r), pj = sj.position(c.r);
     const Vec2 pj_image = pj + Vec2(shift, 0.0);
@@ -211,12 +228,8 @@ void ContactScheduler::apply_pair(ParticleArrays& s, const Candidate& c,
         // The chords touch while the velocities already separate: no collision, but both
         // continue straight from here so the chords do not run into each other.
         if (paper_mode_) return;
-        si = restart(s, i, c.r, pi, vi);
-        sj = restart(s, j, c.r, pj, vj);
-        ++version_[i];
-        ++version_[j];
-        grow_hull(i);
-        grow_hull(j);
+        replace_path(s, i, restart(s, i, c.r, pi, vi));
+        replace_path(s, j, restart(s, j, c.r, pj, vj));
         return;
     }
     const PairResponse out = collide(pair_, vi, vj, normal);
@@ -247,12 +260,104 @@ void ContactScheduler::apply_pair(ParticleArrays& s, const Candidate& c,
         const auto key = pair_key(i, j);
         paper_done_.insert(std::lower_bound(paper_done_.begin(), paper_done_.end(), key), key);
     }
-    si = restart(s, i, c.r, pi, out.v1);
-    sj = restart(s, j, c.r, pj, out.v2);
-    ++version_[i];
-    ++version_[j];
-    grow_hull(i);
-    grow_hull(j);
+    replace_path(s, i, restart(s, i, c.r, pi, out.v1));
+    replace_path(s, j, restart(s, j, c.r, pj, out.v2));
+}
+
+void ContactScheduler::prepare(ParticleArrays& s) {
+    // One pass in x order: each particle's swept x range (for the sweep), the largest
+    // excursion, and the bed contacts of particles whose path comes down to the bed.
+    const std::size_t n = s.size();
+    const bool sorted = pairs_on_;
+    const std::uint32_t* order = sorted ? broad_.order().data() : nullptr;
+    if (sorted) {
+        slot_lo_.resize(n);
+        slot_hi_.resize(n);
+    }
+    const double level = bed_.contact_level;
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    max_excursion_ = max_over_chunks(n, 0.0, [&](std::size_t first, std::size_t last) {
+        std::vector<Candidate>& found = found_[std::size_t(thread_id())];
+        double worst = 0.0;
+        for (std::size_t k = first; k < last; ++k) {
+            const std::uint32_t i = sorted ? order[k] : std::uint32_t(k);
+            if (s.resting[i]) {
+                if (sorted) slot_lo_[k] = inf, slot_hi_[k] = -inf;  // meets nothing
+                continue;
+            }
+            const double lo = hull_lo(s, i), hi = hull_hi(s, i);
+            if (sorted) slot_lo_[k] = lo, slot_hi_[k] = hi;
+            worst = std::max({worst, s.x[i] - lo, hi - s.x[i]});
+            // Most particles are in flight above the bed: the chord's low end says so.
+            if (bed_on_ && (path_of_[i] >= 0 || std::min(s.y[i], s.y_end[i]) <= level))
+                schedule_bed(s, i, found);
+        }
+        return worst;
+    });
+}
+
+void ContactScheduler::find_pair_candidates(const ParticleArrays& s) {
+    if (!pairs_on_) return;
+    const double d = physics_.d, reach = d + max_excursion_;
+    const double window = d + 2.0 * max_excursion_;
+    const std::uint32_t* order = broad_.order().data();
+    const double* keys = broad_.keys().data();
+    const double* lo = slot_lo_.data();
+    const double* hi = slot_hi_.data();
+    // The residual overlap left by the previous step (a check, spec 3) is measured on
+    // the same sweep, at the start positions.
+    counters_.max_overlap =
+        max_over_chunks(s.size(), counters_.max_overlap, [&](std::size_t first, std::size_t last) {
+            std::vector<Candidate>& found = found_[std::size_t(thread_id())];
+            double overlap = 0.0;
+            broad_.sweep_pairs(
+                first, last, window, [&](std::size_t k) { return hi[k] + reach; },
+                [&](std::size_t k, std::size_t m, double shift) {
+                    const std::uint32_t i = order[k], j = order[m];
+                    if (keys[m] + shift - keys[k] < d && !s.resting[i] && !s.resting[j]) {
+                        const double dx = s.x[i] - s.x[j] - shift, dy = s.y[i] - s.y[j];
+                        overlap = std::max(overlap, d - std::sqrt(dx * dx + dy * dy));
+                    }
+                    // The swept x ranges, on the nearest image, must come within d.
+                    if (lo[m] + shift > hi[k] + d || lo[k] > hi[m] + shift + d) return;
+                    schedule_pair(s, i, j, found);
+                });
+            return overlap;
+        });
+}
+
+void ContactScheduler::merge_candidates() {
+    heap_.clear();
+    for (auto& found : found_) {
+        heap_.insert(heap_.end(), found.begin(), found.end());
+        found.clear();
+    }
+    // (r, kind, i, j) is a total order, so the pops do not depend on the merge order.
+    std::make_heap(heap_.begin(), heap_.end(), std::greater<Candidate>());
+}
+
+void ContactScheduler::finish_step(ParticleArrays& s) {
+    // Untouched particles end where the integrator put them: take the end arrays whole.
+    std::swap(s.x, s.x_end);
+    std::swap(s.y, s.y_end);
+    std::swap(s.u, s.u_end);
+    std::swap(s.v, s.v_end);
+    for (std::uint32_t i : touched_) {
+        const Segment& sg = paths_[std::size_t(path_of_[i])].seg;
+        const Vec2 p = sg.position(1.0), vel = sg.velocity(1.0);
+        s.x[i] = p.x();
+        s.y[i] = p.y();
+        s.u[i] = s.resting[i] ? 0.0 : vel.x();
+        s.v[i] = s.resting[i] ? 0.0 : vel.y();
+        path_of_[i] = -1;
+    }
+    touched_.clear();
+    paths_.clear();
+    const std::size_t n = s.size();
+    const double level = bed_.contact_level;
+    const double* __restrict y = s.y.data();
+    std::uint8_t* __restrict active = s.patch_active.data();
+    for (std::size_t i = 0; i < n; ++i) active[i] = y[i] > level ? 0 : active[i];
 }
 
 void ContactScheduler::resolve(ParticleArrays& s, double t, double dt, std::vector<Event>& events) {
@@ -260,47 +365,31 @@ void ContactScheduler::resolve(ParticleArrays& s, double t, double dt, std::vect
     auto t_start = Clock::now();
     t0_ = t;
     dt_ = dt;
-    if (seg_.size() != n) {
-        seg_.resize(n);
-        version_.resize(n);
-        bed_contacts_.resize(n);
-        hull_lo_.resize(n);
-        hull_hi_.resize(n);
-    }
+    if (path_of_.size() != n) path_of_.assign(n, -1);
+    if (found_.size() < std::size_t(max_threads())) found_.resize(std::size_t(max_threads()));
+    paper_done_.clear();
     max_excursion_ = 0.0;
-    for (std::uint32_t i = 0; i < n; ++i) {
-        const Vec2 p0(s.x[i], s.y[i]), p1(s.x_end[i], s.y_end[i]);
-        const Vec2 v0(s.u[i], s.v[i]), v1(s.u_end[i], s.v_end[i]);
-        if (dense_mode_ && !s.resting[i]) {
-            // The integrated path through both ends: the dense timing of spec 1.4.
+    if (dense_mode_) {
+        // The integrated path through both ends: the dense timing of spec 1.4.
+        for (std::uint32_t i = 0; i < n; ++i) {
+            if (s.resting[i]) continue;
+            const Vec2 p0(s.x[i], s.y[i]), p1(s.x_end[i], s.y_end[i]);
+            const Vec2 v0(s.u[i], s.v[i]), v1(s.u_end[i], s.v_end[i]);
             Vec2 a0, a1;
             dynamics_->acceleration(physics_, s, i, p0.y(), v0.x(), v0.y(), a0.x(), a0.y());
             dynamics_->acceleration(physics_, s, i, p1.y(), v1.x(), v1.y(), a1.x(), a1.y());
-            seg_[i] = Segment::hermite(0.0, p0, v0, a0, p1, v1, a1, dt);
-        } else {
-            seg_[i] = Segment::chord(p0, p1, v0, v1);
+            Path& p = paths_[touch(s, i)];
+            p.seg = Segment::hermite(0.0, p0, v0, a0, p1, v1, a1, dt);
+            const Extent box = extent(p.seg, 0.0);
+            p.lo = box.x_lo;
+            p.hi = box.x_hi;
         }
-        version_[i] = 0;
-        bed_contacts_[i] = 0;
-        const Extent box = extent(seg_[i], 0.0);
-        hull_lo_[i] = box.x_lo;
-        hull_hi_[i] = box.x_hi;
-        max_excursion_ = std::max({max_excursion_, s.x[i] - box.x_lo, box.x_hi - s.x[i]});
     }
-    heap_.clear();
-    paper_done_.clear();
-    for (std::uint32_t i = 0; i < n; ++i) schedule_bed(s, i);
+    prepare(s);
     bed_seconds_ += seconds_since(t_start);
     t_start = Clock::now();
-    if (pairs_on_) {
-        const double reach = physics_.d + max_excursion_;
-        for (std::uint32_t i = 0; i < n; ++i) {
-            if (s.resting[i]) continue;
-            broad_.for_each_in(hull_lo_[i] - reach, hull_hi_[i] + reach, [&](std::uint32_t j) {
-                if (j > i && !s.resting[j]) schedule_pair(s, i, j);
-            });
-        }
-    }
+    find_pair_candidates(s);
+    merge_candidates();
 
     const std::uint64_t budget = std::uint64_t(scene_.numerics.max_contacts_per_particle) *
                                  std::uint64_t(std::max<std::size_t>(n, 1));
@@ -309,7 +398,7 @@ void ContactScheduler::resolve(ParticleArrays& s, double t, double dt, std::vect
         std::pop_heap(heap_.begin(), heap_.end(), std::greater<Candidate>());
         const Candidate c = heap_.back();
         heap_.pop_back();
-        if (c.version_i != version_[c.i] || c.version_j != version_[c.j]) continue;  // stale
+        if (c.version_i != version(c.i) || c.version_j != version(c.j)) continue;  // stale
         if (c.kind == 0) {
             apply_bed(s, c, events);
         } else {
@@ -322,23 +411,15 @@ void ContactScheduler::resolve(ParticleArrays& s, double t, double dt, std::vect
                 "numerics.dt or raise numerics.max_contacts_per_particle",
                 budget, t, scene_.numerics.max_contacts_per_particle));
         // Excursions only grow within a step, so earlier queries stay valid.
-        for (std::uint32_t k : {c.i, c.j}) {
-            max_excursion_ = std::max({max_excursion_, s.x[k] - hull_lo_[k], hull_hi_[k] - s.x[k]});
-        }
+        for (std::uint32_t k : {c.i, c.j})
+            max_excursion_ =
+                std::max({max_excursion_, s.x[k] - hull_lo(s, k), hull_hi(s, k) - s.x[k]});
         schedule_particle(s, c.i);
         if (c.j != c.i) schedule_particle(s, c.j);
     }
     counters_.max_events_in_step = std::max(counters_.max_events_in_step, processed);
     (pairs_on_ ? pair_seconds_ : bed_seconds_) += seconds_since(t_start);
-
-    for (std::uint32_t i = 0; i < n; ++i) {
-        const Vec2 p = seg_[i].position(1.0), vel = seg_[i].velocity(1.0);
-        s.x[i] = p.x();
-        s.y[i] = p.y();
-        s.u[i] = s.resting[i] ? 0.0 : vel.x();
-        s.v[i] = s.resting[i] ? 0.0 : vel.y();
-        if (p.y() > bed_.contact_level) s.patch_active[i] = 0;
-    }
+    finish_step(s);
 }
 
 }  // namespace bedload

@@ -6,6 +6,7 @@
 // How particles move between contacts is in segment.hpp, what a contact does in
 // bed_rebound.hpp and collisions.hpp, and who can touch whom in broad_phase.hpp.
 #pragma once
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -67,16 +68,54 @@ class ContactScheduler {
             return j > o.j;
         }
     };
+    // The path of a particle whose motion this step is no longer its chord (after a
+    // contact, or always in dense timing). Untouched particles have no record: their
+    // path is the chord between the state arrays' start and end, built on demand.
+    struct Path {
+        Segment seg;
+        double lo, hi;              // x hull of everything swept this step
+        std::uint32_t version = 0;  // bumped at every contact, to drop stale candidates
+        std::uint32_t bed_contacts = 0;
+    };
+
+    Segment chord(const ParticleArrays& s, std::uint32_t i) const;
+    Segment path(const ParticleArrays& s, std::uint32_t i) const {
+        const std::int32_t p = path_of_[i];
+        return p < 0 ? chord(s, i) : paths_[std::size_t(p)].seg;
+    }
+    std::uint32_t version(std::uint32_t i) const {
+        const std::int32_t p = path_of_[i];
+        return p < 0 ? 0u : paths_[std::size_t(p)].version;
+    }
+    double hull_lo(const ParticleArrays& s, std::uint32_t i) const {
+        const std::int32_t p = path_of_[i];
+        return p < 0 ? std::min(s.x[i], s.x_end[i]) : paths_[std::size_t(p)].lo;
+    }
+    double hull_hi(const ParticleArrays& s, std::uint32_t i) const {
+        const std::int32_t p = path_of_[i];
+        return p < 0 ? std::max(s.x[i], s.x_end[i]) : paths_[std::size_t(p)].hi;
+    }
+    // The record of particle i, created from its chord on first use.
+    std::size_t touch(const ParticleArrays& s, std::uint32_t i);
+    // Replaces particle i's path from fraction r on; grows its hull and bumps its version.
+    void replace_path(ParticleArrays& s, std::uint32_t i, const Segment& seg);
 
     void schedule_particle(ParticleArrays& s, std::uint32_t i);
-    void schedule_bed(ParticleArrays& s, std::uint32_t i);
-    void schedule_pair(const ParticleArrays& s, std::uint32_t i, std::uint32_t j);
+    void schedule_bed(ParticleArrays& s, std::uint32_t i, std::vector<Candidate>& out);
+    void schedule_pair(const ParticleArrays& s, std::uint32_t i, std::uint32_t j,
+                       std::vector<Candidate>& out) const;
+    void push(const Candidate& c);
     // The path after a contact at fraction r: straight, or integrated in dense timing.
     Segment restart(const ParticleArrays& s, std::uint32_t i, double r, const Vec2& p,
                     const Vec2& vel);
     void apply_bed(ParticleArrays& s, const Candidate& c, std::vector<Event>& events);
     void apply_pair(ParticleArrays& s, const Candidate& c, std::vector<Event>& events);
-    void grow_hull(std::uint32_t i);
+    // Candidates found in parallel, merged into the heap (whose order is total, so the
+    // result does not depend on the thread split).
+    void prepare(ParticleArrays& s);
+    void find_pair_candidates(const ParticleArrays& s);
+    void merge_candidates();
+    void finish_step(ParticleArrays& s);
     Stream stream(ParticleArrays& s, std::uint32_t i) {
         return Stream{seed_, domain_, s.id[i], &s.draws[i]};
     }
@@ -93,14 +132,15 @@ class ContactScheduler {
     const Dynamics* dynamics_ = nullptr;
     double t0_ = 0, dt_ = 0;
 
-    // Per-step working arrays, sized once.
-    std::vector<Segment> seg_;
-    std::vector<std::uint32_t> version_;
-    std::vector<std::uint32_t> bed_contacts_;
-    std::vector<double> hull_lo_, hull_hi_;
+    // Per-step working arrays; their capacity is kept, so a step allocates nothing.
+    std::vector<std::int32_t> path_of_;  // index into paths_, or -1: the chord
+    std::vector<Path> paths_;
+    std::vector<std::uint32_t> touched_;     // particles with a record, in creation order
+    std::vector<double> slot_lo_, slot_hi_;  // swept x range by sorted place; resting: empty
     double max_excursion_ = 0.0;
-    std::vector<Candidate> heap_;            // min-heap on (r, kind, i, j)
-    std::vector<std::uint64_t> paper_done_;  // sorted pair keys collided this step (paper mode)
+    std::vector<Candidate> heap_;                // min-heap on (r, kind, i, j)
+    std::vector<std::vector<Candidate>> found_;  // per thread, before the merge
+    std::vector<std::uint64_t> paper_done_;      // sorted pair keys collided this step
     ContactCounters counters_;
     double bed_seconds_ = 0, pair_seconds_ = 0;
 };

@@ -61,41 +61,40 @@ void Engine::step(std::uint64_t step_index, bool counting) {
 
     auto t0 = Clock::now();
     if (scene_.effects.turbulence) update_turbulence(scene_, state_, dt_, domain_);  // flow
-    dynamics_.advance(physics_, dynamics_.rk45, state_, dt_);  // forces, integrator
-    times_.forces_integration += seconds_since(t0);
-    check_integration(t);
+    const std::size_t lost = dynamics_.advance(physics_, dynamics_.rk45, state_, dt_);
+    times_.forces_integration += seconds_since(t0);  // forces, integrator
+    if (lost > 0) {
+        nan_count_ += lost;
+        diverged(t + dt_);
+    }
 
     scheduler_.resolve(state_, t, dt_, events_);  // bed rebound and collisions
 
     t0 = Clock::now();
     stats_.on_events(events_, state_, counting);
-    const std::size_t n = state_.size();
-    for (std::size_t i = 0; i < n; ++i) {  // boundaries
-        const long long crossed = periodic_.wrap(state_.x[i]);
-        if (crossed != 0) {
-            state_.wraps[i] += crossed;
-            state_.patch_origin[i] -= double(crossed) * periodic_.length;
-        }
-        if (!std::isfinite(state_.x[i] + state_.y[i] + state_.u[i] + state_.v[i])) ++nan_count_;
-    }
+    apply_boundaries();
     stats_.sample(state_, dt_, counting);
     times_.statistics += seconds_since(t0);
     if (nan_count_ > 0) diverged(t + dt_);
 }
 
-void Engine::check_integration(double t) {
-    // A diverging explicit step (stiff drag) is caught before the contact stages see it.
-    const double limit = 1e3;  // [m/s], far above any bed-load speed
+void Engine::apply_boundaries() {
+    // Periodic x (spec 1.5), and the count of non-finite states.
     const std::size_t n = state_.size();
+    double *x = state_.x.data(), *origin = state_.patch_origin.data();
+    const double *y = state_.y.data(), *u = state_.u.data(), *v = state_.v.data();
+    std::int64_t* wraps = state_.wraps.data();
+    const double length = periodic_.length;
+    std::size_t bad = 0;
     for (std::size_t i = 0; i < n; ++i) {
-        const double u = state_.u_end[i], v = state_.v_end[i];
-        const double dx = state_.x_end[i] - state_.x[i], dy = state_.y_end[i] - state_.y[i];
-        if (!(std::abs(u) < limit && std::abs(v) < limit && std::abs(dx) < limit * dt_ &&
-              std::abs(dy) < limit * dt_)) {
-            ++nan_count_;
-            diverged(t + dt_);
+        if (periodic_.enabled && !(x[i] >= 0.0 && x[i] < length)) {
+            const long long crossed = periodic_.wrap(x[i]);
+            wraps[i] += crossed;
+            origin[i] -= double(crossed) * length;
         }
+        bad += !std::isfinite(x[i] + y[i] + u[i] + v[i]);
     }
+    nan_count_ += bad;
 }
 
 void Engine::diverged(double t) const {

@@ -55,7 +55,7 @@ class Engine {
     double dt() const { return dt_; }
 
   private:
-    void check_integration(double t);
+    void apply_boundaries();
     [[noreturn]] void diverged(double t) const;
 
     const Scene& scene_;

@@ -1,6 +1,6 @@
 // Only the effects a scene calls for (issue 6): an effect switched off changes
 // nothing, the extensions switched on change the result, and the templated kernels
-// compute exactly what a hand-written kernel without the missing effects computes.
+// compute what a hand-written kernel without the missing effects computes.
 #include <gtest/gtest.h>
 
 #include "bench/handwritten_kernels.hpp"
@@ -66,7 +66,7 @@ TEST(Effects, AddedMassOffEqualsCoefficientZero) {
 
 namespace {
 template <class Hand>
-void expect_same_bits(bool drag, bool gravity) {
+void expect_same_result(bool drag, bool gravity) {
     Scene s = table1();
     s.effects.drag = drag;
     s.effects.gravity = gravity;
@@ -86,15 +86,19 @@ void expect_same_bits(bool drag, bool gravity) {
     ParticleArrays b = a;
     dyn.advance(p, dyn.rk45, a, s.numerics.dt);
     handwritten::advance_rk4(Hand{p}, b, s.numerics.dt);
-    EXPECT_EQ(a.x_end, b.x_end);
-    EXPECT_EQ(a.y_end, b.y_end);
-    EXPECT_EQ(a.u_end, b.u_end);
-    EXPECT_EQ(a.v_end, b.v_end);
+    // To a few ulp, not bitwise: the two loops are vectorised separately, so the compiler
+    // may contract a different set of a * b + c into FMAs, or take its scalar copy.
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        EXPECT_NEAR(a.x_end[i], b.x_end[i], 1e-15 * std::abs(b.x_end[i]) + 1e-300);
+        EXPECT_NEAR(a.y_end[i], b.y_end[i], 1e-15 * std::abs(b.y_end[i]) + 1e-300);
+        EXPECT_NEAR(a.u_end[i], b.u_end[i], 1e-14 * std::abs(b.u_end[i]) + 1e-300);
+        EXPECT_NEAR(a.v_end[i], b.v_end[i], 1e-14 * std::abs(b.v_end[i]) + 1e-300);
+    }
 }
 }  // namespace
 
 TEST(Effects, TemplatedKernelsEqualHandWrittenKernelsWithoutTheMissingEffects) {
-    expect_same_bits<handwritten::DragGravity>(true, true);
-    expect_same_bits<handwritten::DragOnly>(true, false);
-    expect_same_bits<handwritten::GravityOnly>(false, true);
+    expect_same_result<handwritten::DragGravity>(true, true);
+    expect_same_result<handwritten::DragOnly>(true, false);
+    expect_same_result<handwritten::GravityOnly>(false, true);
 }

@@ -1,0 +1,73 @@
+// Threads (OpenMP, optional). Work is split into fixed chunks of particles so that
+// every particle takes the same code path, and every reduction is either exact (max,
+// integer counts) or summed chunk by chunk in chunk order: results are bitwise the
+// same whatever the thread count.
+#pragma once
+#include <algorithm>
+#include <cstddef>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace bedload {
+
+inline int max_threads() {
+#ifdef _OPENMP
+    return omp_get_max_threads();
+#else
+    return 1;
+#endif
+}
+inline int thread_id() {
+#ifdef _OPENMP
+    return omp_get_thread_num();
+#else
+    return 0;
+#endif
+}
+
+// Particles per chunk of parallel work (a multiple of the vector width).
+inline constexpr std::size_t kChunk = 4096;
+// Below this many particles a stage runs on one thread: forking costs more than it saves.
+inline constexpr std::size_t kParallelMin = 2 * kChunk;
+
+inline std::size_t chunks(std::size_t n) {
+    return (n + kChunk - 1) / kChunk;
+}
+
+// Runs body(first, last) over the fixed chunks of [0, n), on the threads when n is
+// large. Small systems never enter a parallel region (forking a team of one still costs
+// microseconds).
+template <class Body>
+void for_chunks(std::size_t n, Body&& body) {
+    const auto count = std::ptrdiff_t(chunks(n));
+    if (n < kParallelMin) {
+        for (std::ptrdiff_t c = 0; c < count; ++c)
+            body(std::size_t(c) * kChunk, std::min(n, std::size_t(c + 1) * kChunk));
+        return;
+    }
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t c = 0; c < count; ++c)
+        body(std::size_t(c) * kChunk, std::min(n, std::size_t(c + 1) * kChunk));
+}
+
+// The largest body(first, last) over the chunks; max is exact, so the result does not
+// depend on the thread split.
+template <class Body>
+double max_over_chunks(std::size_t n, double init, Body&& body) {
+    const auto count = std::ptrdiff_t(chunks(n));
+    double best = init;
+    if (n < kParallelMin) {
+        for (std::ptrdiff_t c = 0; c < count; ++c)
+            best = std::max(
+                best, body(std::size_t(c) * kChunk, std::min(n, std::size_t(c + 1) * kChunk)));
+        return best;
+    }
+#pragma omp parallel for schedule(static) reduction(max : best)
+    for (std::ptrdiff_t c = 0; c < count; ++c)
+        best =
+            std::max(best, body(std::size_t(c) * kChunk, std::min(n, std::size_t(c + 1) * kChunk)));
+    return best;
+}
+
+}  // namespace bedload
