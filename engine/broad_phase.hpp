@@ -3,7 +3,8 @@
 // one step to the next, so insertion sort costs O(N). Two queries:
 //  - sweep_pairs: every pair closer in x than a reach, by a forward scan from each
 //    particle's place in the order (no search, cache-friendly), each pair once;
-//  - for_each_in: the particles in an x window, by binary search (after a contact).
+//  - for_each_near: the particles in an x window around one particle, scanning out
+//    from its sorted place (after a contact); for_each_in does it by binary search.
 // `all_pairs` is the test oracle and the benchmark's baseline.
 #pragma once
 #include <algorithm>
@@ -41,6 +42,8 @@ class BroadPhase {
             order_[m] = id;
             keys_[m] = key;
         }
+        place_.resize(n);
+        for (std::size_t k = 0; k < n; ++k) place_[order_[k]] = std::uint32_t(k);
     }
 
     std::size_t size() const { return order_.size(); }
@@ -92,6 +95,41 @@ class BroadPhase {
         }
     }
 
+    // Calls f(j) for every particle j != i whose start x lies in [lo, hi], periodic
+    // images included, by scanning outward from i's sorted place (no search): the
+    // query after a contact. Requires lo <= x_i <= hi.
+    template <class F>
+    void for_each_near(std::uint32_t i, double lo, double hi, F&& f) const {
+        const std::size_t n = order_.size();
+        if (all_pairs_ || (periodic_.enabled && hi - lo >= periodic_.length)) {
+            for (std::size_t k = 0; k < n; ++k)
+                if (order_[k] != i) f(order_[k]);
+            return;
+        }
+        const std::size_t k = place_[i];
+        const double len = periodic_.enabled ? periodic_.length : 0.0;
+        std::size_t visited = 0;
+        double shift = 0.0;
+        for (std::size_t m = k; visited + 1 < n; ++visited) {  // upstream, then downstream
+            if (m == 0) {
+                if (!periodic_.enabled) break;
+                m = n, shift = -len;
+            }
+            --m;
+            if (keys_[m] + shift < lo) break;
+            f(order_[m]);
+        }
+        shift = 0.0;
+        for (std::size_t m = k; visited + 1 < n; ++visited) {
+            if (++m == n) {
+                if (!periodic_.enabled) break;
+                m = 0, shift = len;
+            }
+            if (keys_[m] + shift > hi) break;
+            f(order_[m]);
+        }
+    }
+
     const std::vector<std::uint32_t>& order() const { return order_; }
     const std::vector<double>& keys() const { return keys_; }
     bool all_pairs() const { return all_pairs_; }
@@ -108,6 +146,7 @@ class BroadPhase {
     PeriodicX periodic_;
     std::vector<std::uint32_t> order_;
     std::vector<double> keys_;
+    std::vector<std::uint32_t> place_;  // inverse of order_
 };
 
 }  // namespace bedload

@@ -54,8 +54,8 @@ void ContactScheduler::begin_step(ParticleArrays& s, double t, std::vector<Event
         if (!s.resting[i]) continue;
         bool blocked = false;
         if (pairs_on_) {
-            broad_.for_each_in(s.x[i] - d, s.x[i] + d, [&](std::uint32_t j) {
-                if (j == i || s.resting[j] || blocked) return;
+            broad_.for_each_near(i, s.x[i] - d, s.x[i] + d, [&](std::uint32_t j) {
+                if (s.resting[j] || blocked) return;
                 const double dx = s.x[i] - s.x[j] - periodic_.image_shift(s.x[i], s.x[j]);
                 const double dy = y_pick - s.y[j];
                 blocked = dx * dx + dy * dy < d * d;
@@ -158,8 +158,8 @@ void ContactScheduler::schedule_particle(ParticleArrays& s, std::uint32_t i) {
     schedule_bed(s, i, found);
     if (pairs_on_ && !s.resting[i]) {
         const double reach = physics_.d + max_excursion_;
-        broad_.for_each_in(hull_lo(s, i) - reach, hull_hi(s, i) + reach, [&](std::uint32_t j) {
-            if (j != i && !s.resting[j]) schedule_pair(s, i, j, found);
+        broad_.for_each_near(i, hull_lo(s, i) - reach, hull_hi(s, i) + reach, [&](std::uint32_t j) {
+            if (!s.resting[j]) schedule_pair(s, i, j, found);
         });
     }
     for (const Candidate& c : found) push(c);
@@ -265,30 +265,16 @@ void ContactScheduler::apply_pair(ParticleArrays& s, const Candidate& c,
 }
 
 void ContactScheduler::prepare(ParticleArrays& s) {
-    // One pass in x order: each particle's swept x range (for the sweep), the largest
-    // excursion, and the bed contacts of particles whose path comes down to the bed.
-    const std::size_t n = s.size();
-    const bool sorted = pairs_on_;
-    const std::uint32_t* order = sorted ? broad_.order().data() : nullptr;
-    if (sorted) {
-        slot_lo_.resize(n);
-        slot_hi_.resize(n);
-    }
+    // One pass in index order (the arrays stream through the cache): the largest
+    // excursion in x, and the bed contacts of particles whose path comes down to the
+    // bed. Most particles are in flight above the bed, and the chord's low end says so.
     const double level = bed_.contact_level;
-    constexpr double inf = std::numeric_limits<double>::infinity();
-    max_excursion_ = max_over_chunks(n, 0.0, [&](std::size_t first, std::size_t last) {
+    max_excursion_ = max_over_chunks(s.size(), 0.0, [&](std::size_t first, std::size_t last) {
         std::vector<Candidate>& found = found_[std::size_t(thread_id())];
         double worst = 0.0;
         for (std::size_t k = first; k < last; ++k) {
-            const std::uint32_t i = sorted ? order[k] : std::uint32_t(k);
-            if (s.resting[i]) {
-                if (sorted) slot_lo_[k] = inf, slot_hi_[k] = -inf;  // meets nothing
-                continue;
-            }
-            const double lo = hull_lo(s, i), hi = hull_hi(s, i);
-            if (sorted) slot_lo_[k] = lo, slot_hi_[k] = hi;
-            worst = std::max({worst, s.x[i] - lo, hi - s.x[i]});
-            // Most particles are in flight above the bed: the chord's low end says so.
+            const auto i = std::uint32_t(k);
+            worst = std::max({worst, s.x[i] - hull_lo(s, i), hull_hi(s, i) - s.x[i]});
             if (bed_on_ && (path_of_[i] >= 0 || std::min(s.y[i], s.y_end[i]) <= level))
                 schedule_bed(s, i, found);
         }
@@ -302,8 +288,7 @@ void ContactScheduler::find_pair_candidates(const ParticleArrays& s) {
     const double window = d + 2.0 * max_excursion_;
     const std::uint32_t* order = broad_.order().data();
     const double* keys = broad_.keys().data();
-    const double* lo = slot_lo_.data();
-    const double* hi = slot_hi_.data();
+    constexpr double inf = std::numeric_limits<double>::infinity();
     // The residual overlap left by the previous step (a check, spec 3) is measured on
     // the same sweep, at the start positions.
     counters_.max_overlap =
@@ -311,15 +296,27 @@ void ContactScheduler::find_pair_candidates(const ParticleArrays& s) {
             std::vector<Candidate>& found = found_[std::size_t(thread_id())];
             double overlap = 0.0;
             broad_.sweep_pairs(
-                first, last, window, [&](std::size_t k) { return hi[k] + reach; },
+                first, last, window,
+                [&](std::size_t k) {
+                    const std::uint32_t i = order[k];
+                    return s.resting[i] ? -inf : hull_hi(s, i) + reach;
+                },
                 [&](std::size_t k, std::size_t m, double shift) {
                     const std::uint32_t i = order[k], j = order[m];
-                    if (keys[m] + shift - keys[k] < d && !s.resting[i] && !s.resting[j]) {
+                    if (s.resting[i] || s.resting[j]) return;
+                    if (keys[m] + shift - keys[k] < d) {
                         const double dx = s.x[i] - s.x[j] - shift, dy = s.y[i] - s.y[j];
                         overlap = std::max(overlap, d - std::sqrt(dx * dx + dy * dy));
                     }
-                    // The swept x ranges, on the nearest image, must come within d.
-                    if (lo[m] + shift > hi[k] + d || lo[k] > hi[m] + shift + d) return;
+                    // The swept x ranges, on the nearest image, must come within d, and
+                    // (for chords) the swept heights too.
+                    if (hull_lo(s, j) + shift > hull_hi(s, i) + d ||
+                        hull_lo(s, i) > hull_hi(s, j) + shift + d)
+                        return;
+                    if (path_of_[i] < 0 && path_of_[j] < 0 &&
+                        (std::min(s.y[j], s.y_end[j]) > std::max(s.y[i], s.y_end[i]) + d ||
+                         std::min(s.y[i], s.y_end[i]) > std::max(s.y[j], s.y_end[j]) + d))
+                        return;
                     schedule_pair(s, i, j, found);
                 });
             return overlap;
@@ -353,11 +350,13 @@ void ContactScheduler::finish_step(ParticleArrays& s) {
     }
     touched_.clear();
     paths_.clear();
-    const std::size_t n = s.size();
+    // A particle above the contact level has left its patch of bed (spec 1.3).
     const double level = bed_.contact_level;
-    const double* __restrict y = s.y.data();
-    std::uint8_t* __restrict active = s.patch_active.data();
-    for (std::size_t i = 0; i < n; ++i) active[i] = y[i] > level ? 0 : active[i];
+    for_chunks(s.size(), [&](std::size_t first, std::size_t last) {
+        const double* __restrict y = s.y.data();
+        std::uint8_t* __restrict active = s.patch_active.data();
+        for (std::size_t i = first; i < last; ++i) active[i] = y[i] > level ? 0 : active[i];
+    });
 }
 
 void ContactScheduler::resolve(ParticleArrays& s, double t, double dt, std::vector<Event>& events) {

@@ -135,8 +135,7 @@ class ContactScheduler {
     // Per-step working arrays; their capacity is kept, so a step allocates nothing.
     std::vector<std::int32_t> path_of_;  // index into paths_, or -1: the chord
     std::vector<Path> paths_;
-    std::vector<std::uint32_t> touched_;     // particles with a record, in creation order
-    std::vector<double> slot_lo_, slot_hi_;  // swept x range by sorted place; resting: empty
+    std::vector<std::uint32_t> touched_;  // particles with a record, in creation order
     double max_excursion_ = 0.0;
     std::vector<Candidate> heap_;                // min-heap on (r, kind, i, j)
     std::vector<std::vector<Candidate>> found_;  // per thread, before the merge

@@ -2,9 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 
+#include "engine/parallel.hpp"
 #include "engine/run_file.hpp"
 #include "engine/turbulence.hpp"
 
@@ -80,21 +82,24 @@ void Engine::step(std::uint64_t step_index, bool counting) {
 
 void Engine::apply_boundaries() {
     // Periodic x (spec 1.5), and the count of non-finite states.
-    const std::size_t n = state_.size();
-    double *x = state_.x.data(), *origin = state_.patch_origin.data();
-    const double *y = state_.y.data(), *u = state_.u.data(), *v = state_.v.data();
-    std::int64_t* wraps = state_.wraps.data();
-    const double length = periodic_.length;
-    std::size_t bad = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-        if (periodic_.enabled && !(x[i] >= 0.0 && x[i] < length)) {
-            const long long crossed = periodic_.wrap(x[i]);
-            wraps[i] += crossed;
-            origin[i] -= double(crossed) * length;
+    std::atomic<std::size_t> bad{0};
+    for_chunks(state_.size(), [&](std::size_t first, std::size_t last) {
+        double *x = state_.x.data(), *origin = state_.patch_origin.data();
+        const double *y = state_.y.data(), *u = state_.u.data(), *v = state_.v.data();
+        std::int64_t* wraps = state_.wraps.data();
+        const double length = periodic_.length;
+        std::size_t lost = 0;
+        for (std::size_t i = first; i < last; ++i) {
+            if (periodic_.enabled && !(x[i] >= 0.0 && x[i] < length)) {
+                const long long crossed = periodic_.wrap(x[i]);
+                wraps[i] += crossed;
+                origin[i] -= double(crossed) * length;
+            }
+            lost += !std::isfinite(x[i] + y[i] + u[i] + v[i]);
         }
-        bad += !std::isfinite(x[i] + y[i] + u[i] + v[i]);
-    }
-    nan_count_ += bad;
+        bad += lost;
+    });
+    nan_count_ += bad.load();
 }
 
 void Engine::diverged(double t) const {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/parallel.hpp"
 #include "engine/physics.hpp"
 
 namespace bedload {
@@ -136,22 +137,58 @@ void Statistics::on_events(const std::vector<Event>& events, const ParticleArray
 void Statistics::sample(const ParticleArrays& s, double dt, bool counting) {
     counting_ = counting;
     const std::size_t n = s.size();
-    for (std::size_t i = 0; i < n; ++i) hop_peak_[i] = std::max(hop_peak_[i], s.y[i]);
+    // Summed chunk by chunk, then the chunks in order: the same bits on any thread count.
+    const std::size_t count = chunks(n);
+    if (counting && partials_.size() < count) {
+        partials_.resize(count);
+        for (auto& part : partials_)
+            part.occupancy.assign(bins_, 0.0), part.sum_u.assign(bins_, 0.0);
+    }
+    const double width = bin_width_;
+    const std::size_t bins = bins_;
+    for_chunks(n, [&](std::size_t first, std::size_t last) {
+        const double* __restrict y = s.y.data();
+        const double* __restrict u = s.u.data();
+        const std::uint8_t* __restrict resting = s.resting.data();
+        double* __restrict peak = hop_peak_.data();
+        for (std::size_t i = first; i < last; ++i) peak[i] = std::max(peak[i], y[i]);
+        if (!counting) return;
+        SamplePartial& part = partials_[first / kChunk];
+        double* __restrict occupancy = part.occupancy.data();
+        double* __restrict sum_u_bin = part.sum_u.data();
+        std::fill(part.occupancy.begin(), part.occupancy.end(), 0.0);
+        std::fill(part.sum_u.begin(), part.sum_u.end(), 0.0);
+        double samples = 0, sum_u = 0, overflow = 0;
+        for (std::size_t i = first; i < last; ++i) {
+            if (resting[i]) continue;
+            const double ui = u[i], yi = y[i];
+            sum_u += ui;
+            samples += 1.0;
+            const std::size_t k = yi < 0.0 ? 0 : std::size_t(yi / width);  // as bin_of
+            if (!(yi < 0.0) && !(k < bins)) {
+                overflow += 1.0;
+                continue;
+            }
+            occupancy[k] += 1.0;
+            sum_u_bin[k] += ui;
+        }
+        part.samples = samples;
+        part.sum_u_all = sum_u;
+        part.overflow = overflow;
+    });
     if (!counting) return;
     block_.duration += dt;
     double sum_u = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-        if (s.resting[i]) continue;
-        sum_u += s.u[i];
-        const int k = bin_of(s.y[i]);
-        block_.samples += 1.0;
-        block_.sum_u_all += s.u[i];
-        if (k < 0) {
-            block_.overflow += 1.0;
-            continue;
+    for (std::size_t c = 0; c < count; ++c) {
+        const SamplePartial& part = partials_[c];
+        for (std::size_t k = 0; k < bins; ++k) {
+            block_.occupancy[k] += part.occupancy[k];
+            block_.sum_u[k] += part.sum_u[k];
         }
-        block_.occupancy[std::size_t(k)] += 1.0;
-        block_.sum_u[std::size_t(k)] += s.u[i];
+        block_.samples += part.samples;
+        block_.sum_u_all += part.sum_u_all;
+        block_.overflow += part.overflow;
+        sum_u += part.sum_u_all;
     }
     block_.transport += sum_u * dt;
 }

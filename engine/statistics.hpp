@@ -91,6 +91,12 @@ class Statistics {
     std::vector<double> hop_t0_, hop_x0_, hop_peak_;
     std::vector<std::uint8_t> hop_open_, sequence_open_;
     std::vector<std::uint32_t> sequence_hops_;
+    // Per chunk of particles, one step's sums (see sample()).
+    struct SamplePartial {
+        std::vector<double> occupancy, sum_u;
+        double samples = 0, sum_u_all = 0, overflow = 0;
+    };
+    std::vector<SamplePartial> partials_;
     std::vector<Hop> hops_;                 // kept up to a cap, for histograms
     std::vector<double> sequence_lengths_;  // kept up to a cap
 };
