@@ -40,13 +40,18 @@ BedContact find_bed_contact(const BedParams& p, const Segment& seg, double r_min
         if (r < 0.0) return hit;
         hit.r = r;
         hit.position = seg.position(r);
+        const double v_normal = seg.velocity(r).y();
+        hit.separating = v_normal >= 0.0;
+        hit.held = seg.curved && v_normal == 0.0;
+        // A held particle draws no angle: it would not be used, and the stream after it
+        // leaves again must not depend on how long it sat.
         hit.virtual_rebound_angle =
-            p.model == BedModel::uniform
+            hit.held ? 0.0
+            : p.model == BedModel::uniform
                 ? stream.uniform(-p.alpha_max, p.alpha_max)
                 : p.alpha_sequence[std::size_t(contact_index % p.alpha_sequence.size())];
         hit.normal =
             Vec2(-std::sin(hit.virtual_rebound_angle), std::cos(hit.virtual_rebound_angle));
-        hit.separating = seg.velocity(r).y() >= 0.0;
         return hit;
     }
     if (!patch) return hit;
@@ -74,7 +79,9 @@ BedContact find_bed_contact(const BedParams& p, const Segment& seg, double r_min
     hit.normal = (hit.position - best_centre).normalized();
     hit.virtual_rebound_angle = virtual_rebound_angle(hit.normal);
     // The path runs into the grain but the interpolated velocity already leaves it.
-    hit.separating = seg.velocity(hit.r).dot(hit.normal) >= 0.0;
+    const double v_normal = seg.velocity(hit.r).dot(hit.normal);
+    hit.separating = v_normal >= 0.0;
+    hit.held = seg.curved && v_normal == 0.0;
     return hit;
 }
 

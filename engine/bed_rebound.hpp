@@ -49,6 +49,11 @@ struct BedContact {
     Vec2 position, normal;
     double virtual_rebound_angle = 0.0;
     bool separating = false;  // no rebound: the path is only straightened here
+    // Dense timing: at rest on the bed (no normal velocity) and pressed into it. Eq. 4
+    // would give v_out . n = 0 and the integrated path would run in again at once, an
+    // endless stream of zero-length contacts: the particle is held, moving straight at
+    // its tangential velocity for the rest of the step (as paper and ordered timing do).
+    bool held = false;
 };
 
 // The patch of bed a particle meets (geometric model): grains of diameter d at

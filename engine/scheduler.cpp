@@ -164,8 +164,10 @@ void ContactScheduler::apply_bed(ParticleArrays& s, const Candidate& c,
     Segment& sg = seg_[i];
     const Vec2 v_in = sg.velocity(c.r);
     if (c.bed.separating) {
-        // Continue from here at the interpolated velocity, which leaves the grain.
-        sg = restart(s, i, c.r, c.bed.position, v_in);
+        // Continue from here at the interpolated velocity, which leaves the grain; held on
+        // the bed (bed_rebound.hpp), straight, since the integrated path would run in again.
+        sg = c.bed.held ? Segment::straight(c.bed.position, v_in, c.r, dt_)
+                        : restart(s, i, c.r, c.bed.position, v_in);
         ++version_[i];
         grow_hull(i);
         return;

@@ -5,7 +5,8 @@
 //    velocity for the rest of the step (g = 0); or
 //  - curved (timing dense): the cubic Hermite interpolant of the integrated step,
 //    through the end states and accelerations; after a contact the rest of the
-//    step is integrated again from the contact state.
+//    step is integrated again from the contact state, except for a particle held
+//    at rest on the bed (bed_rebound.hpp), which moves straight.
 #pragma once
 #include <Eigen/Core>
 #include <cmath>
@@ -33,6 +34,15 @@ struct Segment {
         const double t = (r - r0) / (1.0 - r0), t2 = t * t, t3 = t2 * t;
         return (2 * t3 - 3 * t2 + 1) * v0 + (t3 - 2 * t2 + t) * span * acc0 +
                (3 * t2 - 2 * t3) * v1 + (t3 - t2) * span * acc1;
+    }
+    // The time derivative of velocity(r). Straight motion after a contact has none; a
+    // chord (paper and ordered timing) is never asked: straight pairs are solved in
+    // closed form.
+    Vec2 acceleration(double r) const {
+        if (!curved) return Vec2::Zero();
+        const double t = (r - r0) / (1.0 - r0), t2 = t * t;
+        return (6 * t2 - 6 * t) / span * (v0 - v1) + (3 * t2 - 4 * t + 1) * acc0 +
+               (3 * t2 - 2 * t) * acc1;
     }
 
     // The chord from the step's start to its integrated end.
@@ -99,17 +109,22 @@ inline double first_touch(const Vec2& q, const Vec2& w, double distance, double 
     return r <= 1.0 ? r : -1.0;
 }
 
-// Earliest r in [r_min, 1] where gap(r) reaches 0 from above, for a smooth gap along
-// curved paths (dense timing). Samples the interval, catches grazing dips between
-// samples by a golden-section search for the minimum, then bisects to rounding.
-// At r_min already inside (gap <= 0): r_min when the gap still shrinks, else -1.
-template <class Gap>
-double first_zero(const Gap& gap, double r_min) {
+// Earliest r in [r_min, 1] where a smooth gap along curved paths (dense timing)
+// reaches 0 while closing in. `rate(r)` is the gap's time derivative, or any positive
+// multiple of it, from the paths' velocities; `curvature(r)` its second derivative
+// (only its sign at r_min is used). From above, the interval is sampled, grazing dips
+// between samples are caught by a golden-section search for the minimum, and the
+// crossing is bisected to rounding. Already inside at r_min (gap <= 0), the decision
+// is the rate's, not the gap's, whose change over a short probe can be below rounding:
+//  - closing in (rate < 0), or at rest on the surface and pressed into it (rate == 0,
+//    curvature < 0): r_min (spec 1.4: an overlapping pair gets r_c at the segment start);
+//  - leaving (just after a contact): the path can come back only where the gap shrinks
+//    again, so the first r where rate < 0 is found (sampled, bisected); still inside
+//    there, that is the contact; out again, the search from above continues from there.
+template <class Gap, class Rate, class Curvature>
+double first_zero(const Gap& gap, const Rate& rate, const Curvature& curvature, double r_min) {
     constexpr int kSamples = 16;
-    const double width = 1.0 - r_min;
-    if (width <= 0.0) return -1.0;
-    const double g_start = gap(r_min);
-    if (g_start <= 0.0) return gap(r_min + 1e-9 * width) < g_start ? r_min : -1.0;
+    if (1.0 - r_min <= 0.0) return -1.0;
     auto bisect = [&](double lo, double hi) {  // gap(lo) > 0 >= gap(hi)
         for (int k = 0; k < 200 && hi - lo > 1e-16; ++k) {
             const double mid = 0.5 * (lo + hi);
@@ -117,33 +132,59 @@ double first_zero(const Gap& gap, double r_min) {
         }
         return hi;
     };
-    double r_prev2 = r_min, r_prev = r_min, g_prev2 = g_start, g_prev = g_start;
-    for (int k = 1; k <= kSamples; ++k) {
-        const double r = r_min + width * k / kSamples;
-        const double gk = gap(r);
-        if (gk <= 0.0) return bisect(r_prev, r);
-        // A dip between samples: the previous sample is a local minimum above zero.
-        if (k >= 2 && g_prev < g_prev2 && g_prev < gk) {
-            double lo = r_prev2, hi = r;
-            constexpr double phi = 0.6180339887498949;
-            double x1 = hi - phi * (hi - lo), x2 = lo + phi * (hi - lo);
-            double f1 = gap(x1), f2 = gap(x2);
-            for (int it = 0; it < 60 && f1 > 0.0 && f2 > 0.0; ++it) {
-                if (f1 < f2) {
-                    hi = x2, x2 = x1, f2 = f1;
-                    x1 = hi - phi * (hi - lo), f1 = gap(x1);
-                } else {
-                    lo = x1, x1 = x2, f1 = f2;
-                    x2 = lo + phi * (hi - lo), f2 = gap(x2);
+    // The first crossing after r_lo, where the gap is g_lo > 0.
+    auto from_above = [&](double r_lo, double g_lo) {
+        const double width = 1.0 - r_lo;
+        double r_prev2 = r_lo, r_prev = r_lo, g_prev2 = g_lo, g_prev = g_lo;
+        for (int k = 1; k <= kSamples; ++k) {
+            const double r = r_lo + width * k / kSamples;
+            const double gk = gap(r);
+            if (gk <= 0.0) return bisect(r_prev, r);
+            // A dip between samples: the previous sample is a local minimum above zero.
+            if (k >= 2 && g_prev < g_prev2 && g_prev < gk) {
+                double lo = r_prev2, hi = r;
+                constexpr double phi = 0.6180339887498949;
+                double x1 = hi - phi * (hi - lo), x2 = lo + phi * (hi - lo);
+                double f1 = gap(x1), f2 = gap(x2);
+                for (int it = 0; it < 60 && f1 > 0.0 && f2 > 0.0; ++it) {
+                    if (f1 < f2) {
+                        hi = x2, x2 = x1, f2 = f1;
+                        x1 = hi - phi * (hi - lo), f1 = gap(x1);
+                    } else {
+                        lo = x1, x1 = x2, f1 = f2;
+                        x2 = lo + phi * (hi - lo), f2 = gap(x2);
+                    }
                 }
+                if (f1 <= 0.0) return bisect(r_prev2, x1);
+                if (f2 <= 0.0) return bisect(r_prev2, x2);
             }
-            if (f1 <= 0.0) return bisect(r_prev2, x1);
-            if (f2 <= 0.0) return bisect(r_prev2, x2);
+            r_prev2 = r_prev, g_prev2 = g_prev;
+            r_prev = r, g_prev = gk;
         }
-        r_prev2 = r_prev, g_prev2 = g_prev;
-        r_prev = r, g_prev = gk;
+        return -1.0;
+    };
+    const double g_start = gap(r_min);
+    if (g_start > 0.0) return from_above(r_min, g_start);
+    const double w_start = rate(r_min);
+    if (w_start < 0.0 || (w_start == 0.0 && curvature(r_min) < 0.0)) return r_min;
+    // Inside and leaving: where does the gap start to shrink again?
+    const double width = 1.0 - r_min;
+    double lo = r_min, turn = -1.0;
+    for (int k = 1; k <= kSamples && turn < 0.0; ++k) {
+        const double r = r_min + width * k / kSamples;
+        if (rate(r) < 0.0) {
+            double hi = r;  // rate(lo) >= 0 > rate(hi)
+            for (int it = 0; it < 200 && hi - lo > 1e-16; ++it) {
+                const double mid = 0.5 * (lo + hi);
+                (rate(mid) < 0.0 ? hi : lo) = mid;
+            }
+            turn = hi;
+        }
+        lo = r;
     }
-    return -1.0;
+    if (turn < 0.0) return -1.0;
+    const double g_turn = gap(turn);
+    return g_turn <= 0.0 ? turn : from_above(turn, g_turn);
 }
 
 // When two paths first come within `distance` (pair contacts).
@@ -152,16 +193,28 @@ inline double first_touch(const Segment& si, const Segment& sj, const Vec2& shif
     if (!si.curved && !sj.curved)
         return first_touch(si.a - sj.a - shift, si.b - sj.b, distance, r_min);
     const double d2 = distance * distance;
-    return first_zero(
-        [&](double r) { return (si.position(r) - sj.position(r) - shift).squaredNorm() - d2; },
-        r_min);
+    auto dp = [&](double r) { return Vec2(si.position(r) - sj.position(r) - shift); };
+    auto dv = [&](double r) { return Vec2(si.velocity(r) - sj.velocity(r)); };
+    return first_zero([&](double r) { return dp(r).squaredNorm() - d2; },
+                      [&](double r) { return dp(r).dot(dv(r)); },
+                      [&](double r) {
+                          return dv(r).squaredNorm() +
+                                 dp(r).dot(si.acceleration(r) - sj.acceleration(r));
+                      },
+                      r_min);
 }
 
 // When a path first comes within `distance` of a fixed point (a bed grain's centre).
 inline double first_touch(const Segment& s, const Vec2& centre, double distance, double r_min) {
     if (!s.curved) return first_touch(s.a - centre, s.b, distance, r_min);
     const double d2 = distance * distance;
-    return first_zero([&](double r) { return (s.position(r) - centre).squaredNorm() - d2; }, r_min);
+    return first_zero([&](double r) { return (s.position(r) - centre).squaredNorm() - d2; },
+                      [&](double r) { return (s.position(r) - centre).dot(s.velocity(r)); },
+                      [&](double r) {
+                          return s.velocity(r).squaredNorm() +
+                                 (s.position(r) - centre).dot(s.acceleration(r));
+                      },
+                      r_min);
 }
 
 // When a path first crosses the height `level` downward.
@@ -173,7 +226,9 @@ inline double first_descent_to(const Segment& s, double level, double r_min) {
         const double r = r_min + (level - start.y()) / s.b.y();
         return r <= 1.0 ? r : -1.0;
     }
-    return first_zero([&](double r) { return s.position(r).y() - level; }, r_min);
+    return first_zero([&](double r) { return s.position(r).y() - level; },
+                      [&](double r) { return s.velocity(r).y(); },
+                      [&](double r) { return s.acceleration(r).y(); }, r_min);
 }
 
 }  // namespace bedload

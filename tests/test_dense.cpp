@@ -2,7 +2,9 @@
 // and the motion after a contact integrated too.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "engine/simulation.hpp"
 #include "tests/scenes.hpp"
@@ -46,7 +48,75 @@ Drop drop(CollisionTiming timing, double height) {
     return out;
 }
 
+// Gravity only over a flat bed (alpha = 0 for `sequence`), dense timing, no stopping.
+Scene flat_bed(BedModel model) {
+    Scene s;
+    s.mode = Mode::single;
+    s.flow.u_star = 0.0;
+    s.effects = Effects{};
+    s.effects.drag = s.effects.added_mass = s.effects.stopping = false;
+    s.bed.model = model;
+    s.bed.alpha_sequence_deg = {0.0};
+    s.numerics.collision_timing = CollisionTiming::dense;
+    return s;
+}
+
 }  // namespace
+
+TEST(DenseTiming, ParticleAtRestOnTheFlatBedIsHeld) {
+    // At rest on the contact level with gravity pulling it in, the gap does not change
+    // to rounding over a short probe; the normal velocity (zero) and acceleration
+    // (downward) decide: the particle stays, with no bed impact and no zero-length
+    // contacts, and draws no rebound angle it would not use.
+    for (BedModel model : {BedModel::sequence, BedModel::uniform}) {
+        Engine e(flat_bed(model), StreamDomain::particle, 1, 0.0);
+        auto& st = e.state();
+        st.y[0] = 0.5 * d;
+        double worst = 0.0;
+        for (std::uint64_t k = 0; k < 1000; ++k) {
+            e.step(k, true);
+            worst = std::max({worst, std::abs(st.y[0] - 0.5 * d), std::abs(st.v[0])});
+        }
+        EXPECT_LE(worst, 1e-12 * d) << to_string(model);
+        EXPECT_EQ(st.u[0], 0.0);
+        EXPECT_EQ(e.contacts().counters().bed_impacts, 0u);
+        EXPECT_LE(e.contacts().counters().max_events_in_step, 1u);
+        EXPECT_EQ(st.draws[0], 0u);
+    }
+}
+
+TEST(DenseTiming, BouncesShorterThanAStepAreFoundInsideIt) {
+    // Dropped onto the flat bed, f = 0.5: contact k + 1 follows contact k after a flight
+    // of 2 f^k t1, so all of them fall into the first step (they sum to 3 t1 = 0.9 dt).
+    // Each one starts inside the bed by rounding and leaving it; the next contact is where
+    // the gap shrinks again. The budget of a step ends the series with the bead held.
+    Scene s = flat_bed(BedModel::sequence);
+    s.bed.f = 0.5;
+    Engine e(s, StreamDomain::particle, 1, 0.0);
+    const double g = e.physics().reduced_gravity, dt = s.numerics.dt, t1 = 0.3 * dt;
+    auto& st = e.state();
+    st.y[0] = 0.5 * d + 0.5 * g * t1 * t1;
+    e.step(0, true);
+    std::vector<double> t;
+    for (const auto& ev : e.step_events())
+        if (ev.kind == EventKind::bed_impact) t.push_back(ev.t);
+    ASSERT_EQ(t.size(), 17u);
+    double expected = t1;
+    for (std::size_t k = 0; k < t.size(); ++k) {
+        // Exact but for the rounding of y (a few ulps of d/2) over the impact speed.
+        const double impact_speed = g * t1 * std::pow(s.bed.f, double(k));
+        EXPECT_NEAR(t[k], expected, 1e-15 * d / impact_speed) << "contact " << k;
+        expected += 2.0 * std::pow(s.bed.f, double(k + 1)) * t1;
+    }
+    EXPECT_EQ(e.contacts().counters().pinned, 1u);
+    double worst = std::abs(st.y[0] - 0.5 * d);
+    for (std::uint64_t k = 1; k < 200; ++k) {
+        e.step(k, true);
+        worst = std::max(worst, std::abs(st.y[0] - 0.5 * d));
+    }
+    EXPECT_LE(worst, 1e-12 * d);
+    EXPECT_EQ(e.contacts().counters().bed_impacts, 17u);
+}
 
 TEST(DenseTiming, BedContactOnTheParabolaAndTheFlightAfterItAreExact) {
     const double height = 0.013;  // the contact falls inside a step, not on its boundary

@@ -44,9 +44,7 @@ cases:
     max_speed: 0.5
     min_stops: 1
     max_contacts_before_stop: 60
-    # Dense timing lets a bead relaunched at rest on the flat bed fall through the
-    # contact level for one step (g' dt^2 / 2 = 0.0025 d) before its next contact.
-    min_y_d: 0.4974
+    min_y_d: 0.4999999
   - case: tiny_bounces_ordered
     scene: tiny_bounces.yaml
     set: [numerics.collision_timing=ordered, bed.stop_protrusion_d=0.1]
@@ -72,11 +70,10 @@ cases:
     max_events_in_step: 17
     min_y_d: 0.4999999
   - case: tiny_bounces_without_stopping_dense
-    description: the same in dense timing, which sinks into the flat bed step by step (nightly only)
+    description: the same in dense timing; the bounces shorten below a step, the contact bound pins the bead, and it is held on the bed
     scene: tiny_bounces.yaml
     set: ["effects=[drag, added_mass, gravity, bed_rebound]"]
-    long_only: true
-    steps: {long: 1000}
+    steps: {short: 1000, long: 100000}
     max_speed: 0.5
     max_events_in_step: 17
     min_y_d: 0.4999999
