@@ -6,13 +6,22 @@
 
 namespace bedload {
 
-// What a stream is for; part of the key so that streams never overlap.
+// What a stream is for; part of the key so that streams never overlap. Append only:
+// renumbering would change every run of a seed (docs/scene.md, random streams).
 enum class StreamDomain : std::uint32_t {
-    particle = 0,    // rebound angles, bed phases, turbulence of a group particle
-    prerun = 1,      // the single-particle pre-run
-    bed_jitter = 2,  // vertical jitter of individual bed grains (random access)
-    placement = 3,   // initial positions and states of a group
+    particle = 0,           // rebound angles and bed phases of a run's particles
+    prerun = 1,             // the same for the single-particle pre-run
+    bed_jitter = 2,         // vertical jitter of individual bed grains (random access)
+    placement = 3,          // initial positions and states of a group
+    turbulence = 4,         // velocity fluctuations of a run's particles
+    prerun_turbulence = 5,  // velocity fluctuations of the pre-run's particle
 };
+
+// The stream of the turbulence seen by the particles of an engine drawing its bed
+// from `bed`: its own, so that switching turbulence on leaves every bed draw as it was.
+constexpr StreamDomain turbulence_domain(StreamDomain bed) {
+    return bed == StreamDomain::prerun ? StreamDomain::prerun_turbulence : StreamDomain::turbulence;
+}
 
 // Philox4x32-10 (Salmon et al., SC'11): a bijection of a 128-bit counter under a 64-bit key.
 struct Philox4x32 {

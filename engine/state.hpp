@@ -20,6 +20,7 @@ struct ParticleArrays {
     std::vector<std::uint64_t> patch_count;
     // Turbulence: the fluid velocity fluctuation each particle sees.
     std::vector<double> fluct_u, fluct_v;
+    std::vector<std::uint64_t> turbulence_draws;  // position in the particle's turbulence stream
     // rk45: each particle's last accepted substep [s], carried to the next step.
     std::vector<double> substep;
 
@@ -32,6 +33,7 @@ struct ParticleArrays {
         id.resize(n);
         for (std::size_t i = 0; i < n; ++i) id[i] = i;
         draws.assign(n, 0);
+        turbulence_draws.assign(n, 0);
         resting.assign(n, 0);
         wraps.assign(n, 0);
         patch_active.assign(n, 0);

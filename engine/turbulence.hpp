@@ -21,13 +21,16 @@ inline void standard_normals(Stream& rng, double& z1, double& z2) {
 }
 
 // Advances every particle's fluctuation by one step: f <- rho f + sigma sqrt(1 - rho^2) z.
+// `domain` is the engine's (bed) stream domain; the normals come from the particle's
+// turbulence stream (turbulence_domain in rng.hpp) with its own counter, never from
+// the stream of its bed phases and rebound angles.
 inline void update_turbulence(const Scene& sc, ParticleArrays& s, double dt, StreamDomain domain) {
     const double rho = std::exp(-dt / sc.turbulence.timescale);
     const double spread = std::sqrt(1.0 - rho * rho);
     const double su = sc.turbulence.intensity_u * sc.flow.u_star;
     const double sv = sc.turbulence.intensity_v * sc.flow.u_star;
     for (std::size_t i = 0; i < s.size(); ++i) {
-        Stream rng{sc.run.seed, domain, s.id[i], &s.draws[i]};
+        Stream rng{sc.run.seed, turbulence_domain(domain), s.id[i], &s.turbulence_draws[i]};
         double z1, z2;
         standard_normals(rng, z1, z2);
         s.fluct_u[i] = rho * s.fluct_u[i] + su * spread * z1;

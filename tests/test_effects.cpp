@@ -57,6 +57,49 @@ TEST(Effects, TurbulenceOffEqualsZeroIntensityAndTurbulenceOnChangesTheRun) {
     EXPECT_GT(std::abs(a[0] - c[0]), 10 * off.sediment.diameter);
 }
 
+TEST(Effects, TurbulenceDrawsFromItsOwnStreamAndLeavesTheBedPhases) {
+    // The geometric bed draws each patch's phase from the particle's stream. Turbulence
+    // has its own (StreamDomain::turbulence, its own counter), so at zero intensity the
+    // bed contacts, and the bed stream's position, are those of a run without it.
+    struct Run {
+        std::vector<Event> impacts;
+        std::uint64_t draws, turbulence_draws;
+    };
+    auto run = [](const Scene& s) {
+        Engine e(s, StreamDomain::particle, 1, 0.0);
+        e.state().resting[0] = 1;
+        e.state().y[0] = 0.5 * s.sediment.diameter;
+        Run out;
+        for (std::uint64_t k = 0; k < 3000; ++k) {
+            e.step(k, true);
+            for (const Event& ev : e.step_events())
+                if (ev.kind == EventKind::bed_impact) out.impacts.push_back(ev);
+        }
+        out.draws = e.state().draws[0];
+        out.turbulence_draws = e.state().turbulence_draws[0];
+        return out;
+    };
+    const Scene off = table1();
+    ASSERT_EQ(off.bed.model, BedModel::geometric);
+    Scene zero = off;
+    zero.effects.turbulence = true;
+    zero.turbulence.intensity_u = zero.turbulence.intensity_v = 0.0;
+    const Run a = run(off), b = run(zero);
+    ASSERT_GT(a.impacts.size(), 10u);
+    EXPECT_GT(a.draws, 10u);
+    EXPECT_EQ(a.draws, b.draws);
+    EXPECT_EQ(a.turbulence_draws, 0u);
+    EXPECT_EQ(b.turbulence_draws, 2u * 3000u);  // two normals a step from two uniforms
+    ASSERT_EQ(a.impacts.size(), b.impacts.size());
+    const double d = off.sediment.diameter;
+    for (std::size_t k = 0; k < a.impacts.size(); ++k) {
+        EXPECT_NEAR(a.impacts[k].x, b.impacts[k].x, 1e-9 * d) << k;
+        EXPECT_NEAR(a.impacts[k].alpha, b.impacts[k].alpha, 1e-9) << k;
+    }
+    // The pre-run's particle and a group's particle 0 share an id but not a stream.
+    EXPECT_NE(turbulence_domain(StreamDomain::prerun), turbulence_domain(StreamDomain::particle));
+}
+
 TEST(Effects, AddedMassOffEqualsCoefficientZero) {
     Scene off = table1(), zero = table1();
     off.effects.added_mass = false;
