@@ -68,12 +68,23 @@ struct Kernel {
         const Accel accel{p};
         accel(y, u, v, s.fluct_u[i], s.fluct_v[i], ax, ay);
     }
+
+    static void dense_path(const Physics& p, const Rk45Control& c, const ParticleArrays& s,
+                           std::size_t i, double dt, double x, double y, double u, double v,
+                           std::vector<Rk45Piece>& out) {
+        const Accel accel{p};
+        double h = s.substep[i];
+        integrate_rk45(accel, c, s.fluct_u[i], s.fluct_v[i], dt, h, x, y, u, v,
+                       [&](const Rk45Piece& piece) { out.push_back(piece); });
+    }
 };
 
 template <IntegratorKind Kind, bool... Flags>
 Dynamics make() {
     using K = Kernel<Kind, Flags...>;
-    return Dynamics{&K::advance, &K::step_one, &K::acceleration, {}};
+    Dynamics d{&K::advance, &K::step_one, &K::acceleration, {}};
+    if constexpr (Kind == IntegratorKind::rk45) d.dense_path = &K::dense_path;
+    return d;
 }
 
 template <IntegratorKind Kind>

@@ -3,7 +3,10 @@
 #pragma once
 #include <cmath>
 #include <stdexcept>
+#include <type_traits>
+#include <vector>
 
+#include "engine/dense_output.hpp"
 #include "engine/scene.hpp"
 #include "engine/state.hpp"
 
@@ -74,14 +77,21 @@ inline void integrate_one(const Accel& accel, double fu, double fv, double dt, d
 
 // Adaptive Dormand-Prince RK5(4) over [0, dt] with per-substep error control
 // (Hairer, Norsett & Wanner, Solving ODEs I, II.4). `h` carries the substep size.
+// `on_accept`, if given, receives each accepted substep's continuous extension
+// (dense_output.hpp); without it none is computed.
 struct Rk45Control {
     double rtol, atol;
     int max_substeps;
 };
 
-template <class Accel>
+struct NoDenseOutput {
+    void operator()(const Rk45Piece&) const {}
+};
+
+template <class Accel, class OnAccept = NoDenseOutput>
 inline int integrate_rk45(const Accel& accel, const Rk45Control& c, double fu, double fv, double dt,
-                          double& h, double& x, double& y, double& u, double& v) {
+                          double& h, double& x, double& y, double& u, double& v,
+                          const OnAccept& on_accept = OnAccept{}) {
     // Butcher tableau of Dormand & Prince (1980).
     constexpr double a21 = 1.0 / 5, a31 = 3.0 / 40, a32 = 9.0 / 40, a41 = 44.0 / 45,
                      a42 = -56.0 / 15, a43 = 32.0 / 9, a51 = 19372.0 / 6561, a52 = -25360.0 / 2187,
@@ -137,6 +147,28 @@ inline int integrate_rk45(const Accel& accel, const Rk45Control& c, double fu, d
         }
         const double grow = err > 0.0 ? 0.9 * std::pow(err, -0.2) : 5.0;
         if (err <= 1.0) {
+            if constexpr (!std::is_same_v<OnAccept, NoDenseOutput>) {
+                // Dense output of DOPRI5 (dopri5.f: the d coefficients and rcont1..5).
+                constexpr double d1 = -12715105075.0 / 11282082432.0,
+                                 d3 = 87487479700.0 / 32700410799.0,
+                                 d4 = -10690763975.0 / 1880347072.0,
+                                 d5 = 701980252875.0 / 199316789632.0,
+                                 d6 = -1453857185.0 / 822651844.0, d7 = 69997945.0 / 29380423.0;
+                Rk45Piece piece;
+                piece.t0 = t;
+                piece.h = hs;
+                for (int q = 0; q < 4; ++q) {
+                    const double dy = next[q] - s0[q], c2 = hs * k1[q] - dy;
+                    piece.c[0][q] = s0[q];
+                    piece.c[1][q] = dy;
+                    piece.c[2][q] = c2;
+                    piece.c[3][q] = dy - hs * k7[q] - c2;
+                    piece.c[4][q] = hs * (d1 * k1[q] + d3 * k3[q] + d4 * k4[q] + d5 * k5[q] +
+                                          d6 * k6[q] + d7 * k7[q]);
+                    piece.end[q] = next[q];
+                }
+                on_accept(piece);
+            }
             t = last ? dt : t + hs;
             x = next[0];
             y = next[1];
@@ -158,6 +190,11 @@ using StepOneFn = void (*)(const Physics&, const Rk45Control&, const ParticleArr
 // The acceleration particle i would have at the given state (dense output).
 using AccelFn = void (*)(const Physics&, const ParticleArrays&, std::size_t i, double y, double u,
                          double v, double& ax, double& ay);
+// rk45 only: integrates particle i from the given state over dt, appending the
+// continuous extension of every accepted substep to `out` (dense contact timing).
+using DensePathFn = void (*)(const Physics&, const Rk45Control&, const ParticleArrays&,
+                             std::size_t i, double dt, double x, double y, double u, double v,
+                             std::vector<Rk45Piece>& out);
 
 // The kernels specialised for one integrator and one force set.
 struct Dynamics {
@@ -165,6 +202,7 @@ struct Dynamics {
     StepOneFn step_one;
     AccelFn acceleration;
     Rk45Control rk45;
+    DensePathFn dense_path = nullptr;  // set for rk45 only
 };
 
 Dynamics select_dynamics(const Scene& scene);

@@ -150,6 +150,12 @@ Segment ContactScheduler::restart(const ParticleArrays& s, std::uint32_t i, doub
     // Dense timing: the motion after a contact is integrated, not straight.
     const double rest = (1.0 - r) * dt_;
     if (rest <= 0.0) return Segment::straight(p, vel, r, dt_);
+    if (dynamics_->dense_path) {  // rk45: its own continuous extension (dense_output.hpp)
+        const auto first = std::uint32_t(pieces_.size());
+        dynamics_->dense_path(physics_, dynamics_->rk45, s, i, rest, p.x(), p.y(), vel.x(), vel.y(),
+                              pieces_);
+        return Segment::dense(r, pieces_, first, std::uint32_t(pieces_.size()) - first, dt_);
+    }
     double x = p.x(), y = p.y(), u = vel.x(), v = vel.y();
     dynamics_->step_one(physics_, dynamics_->rk45, s, i, rest, x, y, u, v);
     Vec2 a0, a1;
@@ -270,10 +276,14 @@ void ContactScheduler::resolve(ParticleArrays& s, double t, double dt, std::vect
         hull_hi_.resize(n);
     }
     max_excursion_ = 0.0;
+    pieces_.clear();
     for (std::uint32_t i = 0; i < n; ++i) {
         const Vec2 p0(s.x[i], s.y[i]), p1(s.x_end[i], s.y_end[i]);
         const Vec2 v0(s.u[i], s.v[i]), v1(s.u_end[i], s.v_end[i]);
-        if (dense_mode_ && !s.resting[i]) {
+        if (dense_mode_ && !s.resting[i] && dynamics_->dense_path) {
+            // rk45: the step integrated again, keeping its continuous extension.
+            seg_[i] = restart(s, i, 0.0, p0, v0);
+        } else if (dense_mode_ && !s.resting[i]) {
             // The integrated path through both ends: the dense timing of spec 1.4.
             Vec2 a0, a1;
             dynamics_->acceleration(physics_, s, i, p0.y(), v0.x(), v0.y(), a0.x(), a0.y());

@@ -98,6 +98,7 @@ class ContactScheduler {
     std::vector<std::uint32_t> version_;
     std::vector<std::uint32_t> bed_contacts_;
     std::vector<double> hull_lo_, hull_hi_;
+    std::vector<Rk45Piece> pieces_;  // dense timing with rk45: the paths' substeps
     double max_excursion_ = 0.0;
     std::vector<Candidate> heap_;            // min-heap on (r, kind, i, j)
     std::vector<std::uint64_t> paper_done_;  // sorted pair keys collided this step (paper mode)

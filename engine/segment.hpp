@@ -3,13 +3,19 @@
 //  - straight (timing paper/ordered): position a + b r along the chord, velocity
 //    interpolated linearly, c + g r (eqs. 6-7); after a contact it keeps its new
 //    velocity for the rest of the step (g = 0); or
-//  - curved (timing dense): the cubic Hermite interpolant of the integrated step,
-//    through the end states and accelerations; after a contact the rest of the
-//    step is integrated again from the contact state, except for a particle held
-//    at rest on the bed (bed_rebound.hpp), which moves straight.
+//  - curved (timing dense): the integrated step, as the cubic Hermite interpolant
+//    through the end states and accelerations, or with rk45 as the integrator's own
+//    continuous extension over each accepted substep (dense_output.hpp); after a
+//    contact the rest of the step is integrated again from the contact state,
+//    except for a particle held at rest on the bed (bed_rebound.hpp), which moves
+//    straight.
 #pragma once
 #include <Eigen/Core>
 #include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "engine/dense_output.hpp"
 
 namespace bedload {
 
@@ -22,15 +28,28 @@ struct Segment {
     bool curved = false;
     Vec2 p0, v0, acc0, p1, v1, acc1;  // curved: end states at r0 and 1
     double span = 0.0;                // curved: (1 - r0) dt, the time the segment covers
+    // Curved with rk45: pieces [first, first + count) of `pieces`, in time from r0.
+    const std::vector<Rk45Piece>* pieces = nullptr;
+    std::uint32_t first = 0, count = 0;
 
     Vec2 position(double r) const {
         if (!curved) return a + b * r;
+        if (pieces) {
+            double theta;
+            const Rk45Piece& pc = piece_at(r, theta);
+            return Vec2(pc.value(theta, 0), pc.value(theta, 1));
+        }
         const double t = (r - r0) / (1.0 - r0), t2 = t * t, t3 = t2 * t;
         return (2 * t3 - 3 * t2 + 1) * p0 + (t3 - 2 * t2 + t) * span * v0 + (3 * t2 - 2 * t3) * p1 +
                (t3 - t2) * span * v1;
     }
     Vec2 velocity(double r) const {
         if (!curved) return c + g * r;
+        if (pieces) {
+            double theta;
+            const Rk45Piece& pc = piece_at(r, theta);
+            return Vec2(pc.value(theta, 2), pc.value(theta, 3));
+        }
         const double t = (r - r0) / (1.0 - r0), t2 = t * t, t3 = t2 * t;
         return (2 * t3 - 3 * t2 + 1) * v0 + (t3 - 2 * t2 + t) * span * acc0 +
                (3 * t2 - 2 * t3) * v1 + (t3 - t2) * span * acc1;
@@ -40,6 +59,11 @@ struct Segment {
     // closed form.
     Vec2 acceleration(double r) const {
         if (!curved) return Vec2::Zero();
+        if (pieces) {
+            double theta;
+            const Rk45Piece& pc = piece_at(r, theta);
+            return Vec2(pc.slope(theta, 2), pc.slope(theta, 3)) / pc.h;
+        }
         const double t = (r - r0) / (1.0 - r0), t2 = t * t;
         return (6 * t2 - 6 * t) / span * (v0 - v1) + (3 * t2 - 4 * t + 1) * acc0 +
                (3 * t2 - 2 * t) * acc1;
@@ -70,6 +94,34 @@ struct Segment {
         s.p0 = p, s.v0 = v, s.acc0 = acc, s.p1 = q, s.v1 = w, s.acc1 = acc_end;
         s.span = (1.0 - r) * dt;
         return s;
+    }
+    // The path integrated by rk45 from fraction r to the step's end: pieces
+    // [first, first + count) of `pool`, which must outlive the segment.
+    static Segment dense(double r, const std::vector<Rk45Piece>& pool, std::uint32_t first,
+                         std::uint32_t count, double dt) {
+        Segment s;
+        s.r0 = r;
+        s.curved = true;
+        s.span = (1.0 - r) * dt;
+        s.pieces = &pool, s.first = first, s.count = count;
+        const Rk45Piece &head = pool[first], &tail = pool[first + count - 1];
+        s.a = Vec2(head.c[0][0], head.c[0][1]);
+        s.b = Vec2(tail.end[0], tail.end[1]) - s.a;  // the chord, for the broad phase
+        s.c = Vec2(head.c[0][2], head.c[0][3]);
+        s.g = Vec2::Zero();
+        return s;
+    }
+
+  private:
+    // The piece that covers fraction r, and theta in it.
+    const Rk45Piece& piece_at(double r, double& theta) const {
+        const double t = (r - r0) / (1.0 - r0) * span;
+        std::uint32_t k = first;
+        const std::uint32_t last = first + count - 1;
+        while (k < last && (*pieces)[k + 1].t0 <= t) ++k;
+        const Rk45Piece& pc = (*pieces)[k];
+        theta = (t - pc.t0) / pc.h;
+        return pc;
     }
 };
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <vector>
 
+#include "engine/integrator.hpp"
 #include "engine/simulation.hpp"
 #include "tests/scenes.hpp"
 
@@ -167,4 +168,89 @@ TEST(DenseTiming, TableOneGroupRunLeavesNoOverlap) {
     EXPECT_LT(out.counters.max_momentum_error, 1e-12);
     EXPECT_EQ(out.counters.energy_gains, 0u);
     EXPECT_EQ(out.nan_count, 0u);
+}
+
+TEST(DenseTiming, Rk45ContinuousExtensionIsAsAccurateAsItsSteps) {
+    // Linear drag and gravity, solved exactly: u = u0 e^-kt, v = -g/k + (v0 + g/k) e^-kt.
+    // Over a step of several substeps, DOPRI5's dense output between the substeps' ends
+    // stays at their own error (a whole-step cubic would be ~1e4 times worse here).
+    constexpr double k = 150.0, g = 6.0, x0 = 0.0, y0 = 0.01, u0 = 1.0, v0 = 0.3;
+    struct LinearDrag {
+        void operator()(double, double u, double v, double, double, double& ax, double& ay) const {
+            ax = -k * u;
+            ay = -k * v - g;
+        }
+    };
+    auto exact = [&](double t, int q) {
+        const double e = std::exp(-k * t), w = g / k;
+        switch (q) {
+            case 0:
+                return x0 + u0 * (1.0 - e) / k;
+            case 1:
+                return y0 - w * t + (v0 + w) * (1.0 - e) / k;
+            case 2:
+                return u0 * e;
+            default:
+                return -w + (v0 + w) * e;
+        }
+    };
+    std::vector<Rk45Piece> pieces;
+    double h = 0.0, x = x0, y = y0, u = u0, v = v0;
+    const double dt = 0.01;
+    integrate_rk45(LinearDrag{}, Rk45Control{1e-8, 1e-10, 1000}, 0.0, 0.0, dt, h, x, y, u, v,
+                   [&](const Rk45Piece& p) { pieces.push_back(p); });
+    ASSERT_GE(pieces.size(), 4u);
+    EXPECT_EQ(pieces.front().c[0][1], y0);
+    EXPECT_EQ(pieces.back().value(1.0, 3), v);
+    double node_err = 0.0, dense_err = 0.0, t_sum = 0.0;
+    for (const Rk45Piece& p : pieces) {
+        EXPECT_NEAR(p.t0, t_sum, 1e-15);
+        t_sum += p.h;
+        for (int q = 0; q < 4; ++q) {
+            node_err = std::max(node_err, std::abs(p.end[q] - exact(p.t0 + p.h, q)));
+            for (int m = 1; m < 32; ++m) {
+                const double th = m / 32.0;
+                dense_err =
+                    std::max(dense_err, std::abs(p.value(th, q) - exact(p.t0 + th * p.h, q)));
+                // The slope is the derivative of the value.
+                const double eps = 1e-6;
+                const double fd = (p.value(th + eps, q) - p.value(th - eps, q)) / (2 * eps);
+                EXPECT_NEAR(p.slope(th, q), fd, 1e-7 * (1.0 + std::abs(fd)));
+            }
+        }
+    }
+    EXPECT_NEAR(t_sum, dt, 1e-15);
+    EXPECT_LT(node_err, 1e-8);
+    EXPECT_LT(dense_err, 10.0 * node_err + 1e-12);
+}
+
+TEST(DenseTiming, Rk45ContactsAreAtTheIntegratorsAccuracy) {
+    // The table-1 bead with drag falling onto the flat bed: with rk45, the contact time
+    // at dt = 8 ms (several substeps) matches a tight reference to the tolerance's
+    // level (4e-11 s); the whole-step cubic Hermite missed it by 7e-7 s.
+    auto first_contact = [](double dt, double rtol) {
+        Scene s;
+        s.mode = Mode::single;
+        s.effects.stopping = false;
+        s.bed.model = BedModel::sequence;
+        s.bed.alpha_sequence_deg = {0.0};
+        s.numerics.collision_timing = CollisionTiming::dense;
+        s.numerics.integrator = IntegratorKind::rk45;
+        s.numerics.dt = dt;
+        s.numerics.rtol = rtol;
+        s.numerics.atol = 1e-2 * rtol;
+        Engine e(s, StreamDomain::particle, 1, 0.0);
+        e.state().y[0] = 0.5 * d + 0.017;
+        e.state().u[0] = 0.4;
+        e.state().v[0] = 0.1;
+        for (std::uint64_t k = 0; k < std::uint64_t(0.5 / dt); ++k) {
+            e.step(k, true);
+            for (const auto& ev : e.step_events())
+                if (ev.kind == EventKind::bed_impact) return ev.t;
+        }
+        return -1.0;
+    };
+    const double ref = first_contact(1e-4, 1e-12), t = first_contact(0.008, 1e-8);
+    ASSERT_GT(ref, 0.0);
+    EXPECT_NEAR(t, ref, 1e-9);
 }
