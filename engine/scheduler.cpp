@@ -172,6 +172,12 @@ Segment ContactScheduler::restart(const ParticleArrays& s, std::uint32_t i, doub
     // Dense timing: the motion after a contact is integrated, not straight.
     const double rest = (1.0 - r) * dt_;
     if (rest <= 0.0) return Segment::straight(p, vel, r, dt_);
+    if (dynamics_->dense_path) {  // rk45: its own continuous extension (dense_output.hpp)
+        const auto first = std::uint32_t(pieces_.size());
+        dynamics_->dense_path(physics_, dynamics_->rk45, s, i, rest, p.x(), p.y(), vel.x(), vel.y(),
+                              pieces_);
+        return Segment::dense(r, pieces_, first, std::uint32_t(pieces_.size()) - first, dt_);
+    }
     double x = p.x(), y = p.y(), u = vel.x(), v = vel.y();
     dynamics_->step_one(physics_, dynamics_->rk45, s, i, rest, x, y, u, v);
     Vec2 a0, a1;
@@ -185,8 +191,11 @@ void ContactScheduler::apply_bed(ParticleArrays& s, const Candidate& c,
     const std::uint32_t i = c.i;
     const Vec2 v_in = path(s, i).velocity(c.r);
     if (c.bed.separating) {
-        // Continue from here at the interpolated velocity, which leaves the grain.
-        replace_path(s, i, restart(s, i, c.r, c.bed.position, v_in));
+        // Continue from here at the interpolated velocity, which leaves the grain; held on
+        // the bed (bed_rebound.hpp), straight, since the integrated path would run in again.
+        replace_path(s, i,
+                     c.bed.held ? Segment::straight(c.bed.position, v_in, c.r, dt_)
+                                : restart(s, i, c.r, c.bed.position, v_in));
         return;
     }
     Vec2 v_out = rebound_velocity(v_in, c.bed.virtual_rebound_angle, bed_.e, bed_.f);
@@ -368,12 +377,23 @@ void ContactScheduler::resolve(ParticleArrays& s, double t, double dt, std::vect
     if (found_.size() < std::size_t(max_threads())) found_.resize(std::size_t(max_threads()));
     paper_done_.clear();
     max_excursion_ = 0.0;
+    pieces_.clear();
     if (dense_mode_) {
         // The integrated path through both ends: the dense timing of spec 1.4.
         for (std::uint32_t i = 0; i < n; ++i) {
             if (s.resting[i]) continue;
             const Vec2 p0(s.x[i], s.y[i]), p1(s.x_end[i], s.y_end[i]);
             const Vec2 v0(s.u[i], s.v[i]), v1(s.u_end[i], s.v_end[i]);
+            if (dynamics_->dense_path) {
+                // rk45: the step integrated again, keeping its continuous extension.
+                const Segment seg = restart(s, i, 0.0, p0, v0);
+                Path& p = paths_[touch(s, i)];
+                p.seg = seg;
+                const Extent box = extent(p.seg, 0.0);
+                p.lo = box.x_lo;
+                p.hi = box.x_hi;
+                continue;
+            }
             Vec2 a0, a1;
             dynamics_->acceleration(physics_, s, i, p0.y(), v0.x(), v0.y(), a0.x(), a0.y());
             dynamics_->acceleration(physics_, s, i, p1.y(), v1.x(), v1.y(), a1.x(), a1.y());

@@ -136,6 +136,7 @@ class ContactScheduler {
     std::vector<std::int32_t> path_of_;  // index into paths_, or -1: the chord
     std::vector<Path> paths_;
     std::vector<std::uint32_t> touched_;  // particles with a record, in creation order
+    std::vector<Rk45Piece> pieces_;       // dense timing with rk45: the paths' substeps
     double max_excursion_ = 0.0;
     std::vector<Candidate> heap_;                // min-heap on (r, kind, i, j)
     std::vector<std::vector<Candidate>> found_;  // per thread, before the merge
