@@ -125,7 +125,9 @@ class Series {
 // every block ends at the same place in a chunk: pick the divisor that leaves the
 // fewest rows behind (usually one, the frame at t = 0), and the larger on a tie.
 hsize_t trajectory_chunk_rows(const Scene& sc, hsize_t width) {
-    const hsize_t cap = std::min<hsize_t>(4096, 65536 / std::max<hsize_t>(width, 1));
+    // At least one row: above 64 Ki particles a chunk is one frame (Series splits it).
+    const hsize_t cap =
+        std::max<hsize_t>(1, std::min<hsize_t>(4096, 65536 / std::max<hsize_t>(width, 1)));
     const auto steps = [&](double t) { return hsize_t(std::llround(t / sc.numerics.dt)); };
     const hsize_t stride = hsize_t(sc.run.output_stride),
                   block = std::max<hsize_t>(1, steps(sc.run.block));

@@ -1,0 +1,48 @@
+// A run file with more particles than one trajectory chunk holds (64 Ki values a row):
+// the writer once divided by a zero chunk height there (SIGFPE in `bedload run` above
+// 65536 particles). Frames of 70000 particles are written and read back.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "engine/physics.hpp"
+#include "engine/run_file.hpp"
+#include "engine/statistics.hpp"
+#include "test_util.hpp"
+
+using namespace bedload;
+
+TEST(RunFileWide, FramesWiderThanAChunkAreWrittenAndRead) {
+    const std::size_t n = 70000;
+    Scene s;
+    s.mode = Mode::group;
+    s.effects.particle_collisions = s.effects.periodic_x = true;
+    s.domain.length = double(n) / (8 / 0.2123);
+    s.particles.count = int(n);
+    const test::TempDir dir;
+    const std::string path = dir / "wide.h5";
+    const Physics p(s);
+    Statistics stats(s, p.mass, n, *s.domain.length);
+    ParticleArrays st;
+    st.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        st.x[i] = *s.domain.length * (double(i) + 0.5) / double(n);
+        st.y[i] = 0.004 + 1e-9 * double(i);
+    }
+    std::string part;
+    {
+        RunFileWriter w(path);
+        w.begin(s, n, s.domain.length, nullptr, derive(s));
+        w.frame(0.0, st);
+        w.frame(0.01, st);
+        w.block(stats, 10);
+        part = w.part_path();
+    }  // unfinished: the .part stays, readable
+    RunFileReader r(part);
+    const Trajectories t = r.trajectories();
+    ASSERT_EQ(t.frames(), 2u);
+    ASSERT_EQ(t.count(), n);
+    EXPECT_EQ(t.x[n - 1], st.x[n - 1]);
+    EXPECT_EQ(t.y[2 * n - 1], st.y[n - 1]);
+}
