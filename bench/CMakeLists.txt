@@ -5,5 +5,6 @@ if(BEDLOAD_BENCH_SOURCES)
   target_link_libraries(bedload_bench PRIVATE bedload_app benchmark::benchmark benchmark::benchmark_main)
 endif()
 if(TARGET bedload_bench)
-  target_compile_definitions(bedload_bench PRIVATE BEDLOAD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_compile_definitions(bedload_bench PRIVATE BEDLOAD_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                                                 BEDLOAD_ARCH_NAME="${BEDLOAD_ARCH}")
 endif()

@@ -3,11 +3,12 @@
 //  - Kernel/<forces>/{templated,handwritten}/N: the force-and-RK4 kernel the engine
 //    selects for an effect set, side by side with a hand-written kernel of a build that
 //    never had the missing effects. Equal speed within noise = "off costs nothing".
-//  - Step/<variant>/N: one whole engine step (forces, integration, bed and pair
-//    contacts, boundaries, statistics) with all of table 1's effects (full_physics),
-//    with one of them off (no_<effect>), or with an extension on (with_<effect>). A
-//    force's cost is its on/off ratio; switching a force off also changes the motion
-//    (no gravity: no bed contacts), which the Kernel pairs factor out.
+//  - Effects/<variant>/N: one whole engine step (forces, integration, bed and pair
+//    contacts, boundaries, statistics) on one thread with all of table 1's effects
+//    (full_physics), with one of them off (no_<effect>), or with an extension on
+//    (with_<effect>). A force's cost is its on/off ratio; switching a force off also
+//    changes the motion (no gravity: no bed contacts), which the Kernel pairs factor out.
+//    (Step/full_physics/N in bench_step.cpp is the same step at every N.)
 #include <benchmark/benchmark.h>
 
 #include <functional>
@@ -56,7 +57,22 @@ void load(Engine& e, const Scene& s) {
     }
 }
 
+// Every benchmark here runs on one thread: the engine's kernel would otherwise spread
+// over OpenMP threads for large N, and the comparison is of the code.
+struct OneThread {
+#ifdef _OPENMP
+    int saved = omp_get_max_threads();
+    OneThread() {
+        omp_set_num_threads(1);
+    }
+    ~OneThread() {
+        omp_set_num_threads(saved);
+    }
+#endif
+};
+
 void step_benchmark(benchmark::State& state, const std::function<void(Effects&)>& change) {
+    const OneThread one;
     const int n = int(state.range(0));
     Scene s = group_of(n);
     change(s.effects);
@@ -90,20 +106,6 @@ Scene forces_scene(bool drag, bool gravity) {
     s.effects.gravity = gravity;
     return s;
 }
-
-// Both kernels of a pair run on one thread: the engine's kernel would otherwise spread
-// over OpenMP threads above 4096 particles, and the comparison is of the code.
-struct OneThread {
-#ifdef _OPENMP
-    int saved = omp_get_max_threads();
-    OneThread() {
-        omp_set_num_threads(1);
-    }
-    ~OneThread() {
-        omp_set_num_threads(saved);
-    }
-#endif
-};
 
 void templated_kernel(benchmark::State& state, bool drag, bool gravity) {
     const OneThread one;
@@ -184,7 +186,7 @@ void register_all() {
     };
     for (const auto& v : variants) {
         auto change = v.change;
-        benchmark::RegisterBenchmark((std::string("Step/") + v.name).c_str(),
+        benchmark::RegisterBenchmark((std::string("Effects/") + v.name).c_str(),
                                      [change](benchmark::State& st) { step_benchmark(st, change); })
             ->Arg(kStepN)
             ->UseRealTime();

@@ -1,12 +1,474 @@
-// Engine benchmarks: items per second = particle-steps per second.
-// Machine, N and dt are in each benchmark's name and counters.
+// Engine benchmarks at scale (`make bench`, issue "performance at scale"). Items per second
+// = particle-steps per second, and every name carries its particle count N as an argument,
+// e.g. Step/full_physics/100000/real_time. The machine is noisy: read each figure as a ratio
+// to a baseline measured in the same run (the bare kernel, the sweep against all pairs, one
+// thread against two); report/ does, in its cost-against-N section.
+//
+//  Kernel/bare_rk4/N          the baseline: classical RK4 with log-law drag and gravity over
+//                             structure-of-arrays doubles, one vectorised loop (libmvec's
+//                             _ZGVeN8v_log on AVX-512), no contacts, no bookkeeping
+//  Step/full_physics/N        one whole engine step, the paper's physics (RK4, log-law drag,
+//                             geometric bed rebound, stopping, pair collisions, periodic x,
+//                             `paper` contact timing) at table 1's density scaled up, 1 thread
+//  Step/full_physics_ordered/N            the same with `ordered` contact timing
+//  Step/full_physics_shuffled/N           particle index order unrelated to x order
+//  Step/dense/N               tau* = 1 and ten times the particle density (configs/
+//                             dense_bed_load.yaml), so that collisions are frequent
+//  Step/all_pairs/N           full_physics with the all-pairs broad phase (the oracle),
+//                             started from the sweep's spun-up state
+//  Step/full_physics_threads/N/threads:T  full_physics on T OpenMP threads
+//  Memory/full_physics/N      resident bytes per particle of an engine (trajectories aside)
+//  Output/trajectory_{double,float32}/N   run-file frames: seconds and bytes per frame
+//  GroupRun_table1, SingleRun_table1      the table-1 runs to convergence
+//
+// Counters: N, dt_s, threads, collisions and bed impacts per step, operator-new calls per
+// step (the target is none inside a step), the first step's wall time. The context records
+// the CPU model, the core count, dt, the instruction set of the build and the densities.
 #include <benchmark/benchmark.h>
+#include <fmt/format.h>
+#include <malloc.h>
+#include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <numeric>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "bench/alloc_counter.hpp"
+#include "engine/rng.hpp"
+#include "engine/run_file.hpp"
+#include "engine/simd_math.hpp"
 #include "engine/simulation.hpp"
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 using namespace bedload;
 
 namespace {
+
+constexpr double kD = 0.004;                   // grain diameter [m] (table 1)
+constexpr double kTable1Density = 8 / 0.2123;  // particles per metre: table 1's 8 in L = 0.2123 m
+constexpr double kDenseFactor = 10;            // configs/dense_bed_load.yaml: ~10x table 1
+constexpr std::uint64_t kSpinUpSteps = 50;     // 0.1 s at dt = 0.002 s, before any timing
+// A variant whose first step, extrapolated from the two smaller N measured before it, would
+// take longer than this is skipped with a message (e.g. an O(N^2) sort of an unsorted start).
+constexpr double kFirstStepBudget = 30;  // [s]
+constexpr std::uint64_t kSeed = 9;
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) {
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+int cores() {
+#ifdef _OPENMP
+    return omp_get_num_procs();
+#else
+    return int(std::max(1u, std::thread::hardware_concurrency()));
+#endif
+}
+
+// Sets the OpenMP thread count for a scope.
+struct Threads {
+#ifdef _OPENMP
+    int saved = omp_get_max_threads();
+    explicit Threads(int n) {
+        omp_set_num_threads(n);
+    }
+    ~Threads() {
+        omp_set_num_threads(saved);
+    }
+#else
+    explicit Threads(int) {}
+#endif
+};
+
+// ---- Scenes and initial states
+
+struct Variant {
+    std::string family;  // Step/<family>
+    CollisionTiming timing = CollisionTiming::paper;
+    bool dense = false, shuffled = false, all_pairs = false;
+    // The engine setup (not the name): variants with equal keys share a spun-up engine.
+    std::string key(int n) const {
+        return fmt::format("{}/{}/{}/{}/{}", int(timing), dense, shuffled, all_pairs, n);
+    }
+    double density() const { return kTable1Density * (dense ? kDenseFactor : 1.0); }
+};
+
+// A group at `density` particles per metre, N particles, the table-1 group's physics
+// (configs/table1_group.yaml: the defaults of Scene plus collisions and periodic x); dense:
+// u* = sqrt((s - 1) g d) = 0.2506 m/s, tau* = 1 (configs/dense_bed_load.yaml).
+Scene group_scene(int n, const Variant& v) {
+    Scene s;
+    s.mode = Mode::group;
+    s.name = "bench-" + v.family;
+    s.flow.tau_star = 0.16;
+    if (v.dense) {
+        s.flow.u_star = 0.2506;
+        s.flow.tau_star = 1.0;
+    }
+    s.effects.particle_collisions = s.effects.periodic_x = true;
+    s.numerics.collision_timing = v.timing;
+    s.domain.length = n / v.density();
+    s.particles.count = n;
+    return s;
+}
+
+// Layers of grains stacked 1.2 d apart when one row along x would put centres closer than
+// 1.2 d; one layer otherwise (table 1: 26 mm between centres), at random heights.
+int layers_for(double density) {
+    return std::max(1, int(std::ceil(density * 1.2 * kD)));
+}
+
+// The initial state of x slot k (of n, in x order): saltating, no overlaps.
+InitialState slot_state(std::size_t k, std::size_t n, double length, int layers) {
+    const std::size_t columns = (n + std::size_t(layers) - 1) / std::size_t(layers);
+    const std::size_t col = k / std::size_t(layers), layer = k % std::size_t(layers);
+    const auto r = [&](std::uint64_t j) { return random_at(kSeed, StreamDomain::placement, k, j); };
+    const double x = length * (double(col) + 0.5) / double(columns);
+    const double y =
+        layers == 1 ? kD * (0.6 + 5.4 * r(0)) : kD * (0.6 + 1.2 * double(layer) + 0.2 * r(0));
+    return {x, y, 0.5 + 0.6 * r(1), -0.3 + 0.6 * r(2)};
+}
+
+// Which x slot each particle index takes: the identity, or a deterministic shuffle
+// (Fisher-Yates), so that index order and x order are unrelated.
+std::vector<std::uint32_t> slots(std::size_t n, bool shuffled) {
+    std::vector<std::uint32_t> p(n);
+    std::iota(p.begin(), p.end(), 0u);
+    if (shuffled)
+        for (std::size_t i = n - 1; i > 0; --i) {
+            const auto j =
+                std::size_t(random_at(kSeed + 1, StreamDomain::placement, 0, i) * double(i + 1));
+            std::swap(p[i], p[std::min(j, i)]);
+        }
+    return p;
+}
+
+void load(ParticleArrays& st, const Scene& s, const Variant& v,
+          const std::vector<std::uint32_t>& slot) {
+    const std::size_t n = st.size();
+    const int layers = layers_for(v.density());
+    for (std::size_t i = 0; i < n; ++i) {
+        const InitialState p = slot_state(slot[i], n, *s.domain.length, layers);
+        st.x[i] = p.x;
+        st.y[i] = p.y;
+        st.u[i] = p.u;
+        st.v[i] = p.v;
+    }
+}
+
+// ---- Spun-up engines, shared by benchmarks of the same setup (one kept at a time)
+
+struct Spun {
+    std::string key;
+    Scene scene;
+    std::unique_ptr<Engine> engine;
+    std::uint64_t step = 0;
+    double first_step_s = 0;
+};
+
+std::unique_ptr<Spun>& spun_cache() {
+    static std::unique_ptr<Spun> cache;
+    return cache;
+}
+
+// First-step wall times by family, in the order measured, for kFirstStepBudget.
+std::map<std::string, std::vector<std::pair<int, double>>>& first_steps() {
+    static std::map<std::string, std::vector<std::pair<int, double>>> m;
+    return m;
+}
+
+// The predicted first-step time at n from the last two measured (the exponent clamped to
+// [1, 2]; with one point, 2): negative when there is nothing to extrapolate from.
+double predicted_first_step(const std::string& family, int n) {
+    const auto& v = first_steps()[family];
+    if (v.empty()) return -1;
+    const auto [n2, t2] = v.back();
+    double p = 2;
+    if (v.size() >= 2) {
+        const auto [n1, t1] = v[v.size() - 2];
+        if (n2 > n1 && t1 > 0 && t2 > 0) p = std::log(t2 / t1) / std::log(double(n2) / n1);
+    }
+    return t2 * std::pow(double(n) / n2, std::clamp(p, 1.0, 2.0));
+}
+
+// The engine for variant v at n, spun up kSpinUpSteps on all cores; nullptr (and the
+// benchmark skipped) when its first step is predicted to exceed the budget.
+Spun* spun(const Variant& v, int n, benchmark::State& state) {
+    auto& cache = spun_cache();
+    if (cache && cache->key == v.key(n)) return cache.get();
+    const double predicted = predicted_first_step(v.family, n);
+    if (predicted > kFirstStepBudget) {
+        const auto [n0, t0] = first_steps()[v.family].back();
+        state.SkipWithError(fmt::format("skipped: the first step took {:.3g} s at N = {}, so "
+                                        "about {:.0f} s is expected at N = {} (budget {} s)",
+                                        t0, n0, predicted, n, kFirstStepBudget)
+                                .c_str());
+        return nullptr;
+    }
+    auto sp = std::make_unique<Spun>();
+    sp->key = v.key(n);
+    sp->scene = group_scene(n, v);
+    sp->engine = std::make_unique<Engine>(sp->scene, StreamDomain::particle, std::size_t(n),
+                                          *sp->scene.domain.length, v.all_pairs);
+    if (v.all_pairs) {
+        // All pairs costs O(N^2) a step: it starts from the sweep's spun-up state instead
+        // of spinning up itself (the same physics, and the same state the sweep measures).
+        Variant sweep = v;
+        sweep.all_pairs = false;
+        sweep.family += "/spin-up";
+        const Spun* base = spun(sweep, n, state);
+        if (!base) return nullptr;
+        sp->engine->state() = base->engine->state();
+        sp->step = base->step;
+    } else {
+        load(sp->engine->state(), sp->scene, v, slots(std::size_t(n), v.shuffled));
+    }
+    cache.reset();
+    const Threads all(cores());
+    const auto t0 = Clock::now();
+    sp->engine->step(sp->step++, false);
+    sp->first_step_s = seconds_since(t0);
+    first_steps()[v.family].push_back({n, sp->first_step_s});
+    while (sp->step < kSpinUpSteps) sp->engine->step(sp->step++, false);
+    cache = std::move(sp);
+    return cache.get();
+}
+
+void common_counters(benchmark::State& state, int n, double dt) {
+    state.counters["N"] = n;
+    state.counters["dt_s"] = dt;
+}
+
+// One engine step per iteration, on `threads` OpenMP threads.
+void step_benchmark(benchmark::State& state, const Variant& v, int threads) {
+    const int n = int(state.range(0));
+    Spun* sp = spun(v, n, state);
+    if (!sp) return;
+    Engine& e = *sp->engine;
+    const Threads scope(threads);
+    const ContactCounters c0 = e.contacts().counters();
+    const std::uint64_t k0 = sp->step;
+    const std::uint64_t a0 = bench::allocations();
+    for (auto _ : state) e.step(sp->step++, true);
+    const double steps = double(sp->step - k0);
+    const ContactCounters& c1 = e.contacts().counters();
+    state.SetItemsProcessed(std::int64_t(state.iterations()) * n);
+    common_counters(state, n, e.dt());
+    state.counters["threads"] = threads;
+    state.counters["particles_per_m"] = v.density();
+    state.counters["shuffled_start"] = v.shuffled;
+    state.counters["collisions_per_step"] =
+        double(c1.particle_collisions - c0.particle_collisions) / steps;
+    state.counters["bed_impacts_per_step"] = double(c1.bed_impacts - c0.bed_impacts) / steps;
+    state.counters["allocations_per_step"] = double(bench::allocations() - a0) / steps;
+    state.counters["first_step_ms"] = sp->first_step_s * 1e3;
+}
+
+// ---- The bare kernel: RK4 with log-law drag and gravity, structure of arrays, no contacts.
+// Same equations as engine/forces.hpp and engine/flow.hpp: a = k (U(y) - u, -v) - (0, g'),
+// k = a|w| + b, U(y) = (u*/kappa) ln(30 (y - y0)/ks), 0 where 30 (y - y0)/ks <= 1: written as
+// ln(max(arg, 1)) so that the loop has no branch and calls the vector log.
+struct BareKernel {
+    std::vector<double> x, y, u, v;
+    double dt, quad, lin, grav, uk, y0, c30;
+
+    explicit BareKernel(int n) {
+        Scene s;
+        const Physics p(s);
+        dt = s.numerics.dt;
+        quad = p.drag_quadratic;
+        lin = p.drag_linear;
+        grav = p.reduced_gravity;
+        uk = p.flow.u_star / p.flow.kappa;
+        y0 = p.flow.origin;
+        c30 = 30.0 / p.flow.roughness;
+        const auto nn = std::size_t(n);
+        x.resize(nn), y.resize(nn), u.resize(nn), v.resize(nn);
+        for (std::size_t i = 0; i < nn; ++i) {
+            const InitialState st = slot_state(i, nn, n / kTable1Density, 1);
+            x[i] = st.x, y[i] = st.y, u[i] = st.u, v[i] = st.v;
+        }
+    }
+
+    void step() {
+        const std::size_t n = x.size();
+        double* __restrict px = x.data();
+        double* __restrict py = y.data();
+        double* __restrict pu = u.data();
+        double* __restrict pv = v.data();
+        const double h = dt, h2 = 0.5 * dt, h6 = dt / 6.0;
+        const double a = quad, b = lin, g = grav, k_u = uk, o = y0, c = c30;
+#pragma omp simd
+        for (std::size_t i = 0; i < n; ++i) {
+            const auto accel = [&](double yy, double uu, double vv, double& ax, double& ay) {
+                const double U = k_u * log(std::max(c * (yy - o), 1.0));
+                const double wx = U - uu, wy = -vv;
+                const double k = a * std::sqrt(wx * wx + wy * wy) + b;
+                ax = k * wx;
+                ay = k * wy - g;
+            };
+            const double y1 = py[i], u1 = pu[i], v1 = pv[i];
+            double ax1, ay1, ax2, ay2, ax3, ay3, ax4, ay4;
+            accel(y1, u1, v1, ax1, ay1);
+            const double u2 = u1 + h2 * ax1, v2 = v1 + h2 * ay1;
+            accel(y1 + h2 * v1, u2, v2, ax2, ay2);
+            const double u3 = u1 + h2 * ax2, v3 = v1 + h2 * ay2;
+            accel(y1 + h2 * v2, u3, v3, ax3, ay3);
+            const double u4 = u1 + h * ax3, v4 = v1 + h * ay3;
+            accel(y1 + h * v3, u4, v4, ax4, ay4);
+            px[i] += h6 * (u1 + 2.0 * u2 + 2.0 * u3 + u4);
+            py[i] = y1 + h6 * (v1 + 2.0 * v2 + 2.0 * v3 + v4);
+            pu[i] = u1 + h6 * (ax1 + 2.0 * ax2 + 2.0 * ax3 + ax4);
+            pv[i] = v1 + h6 * (ay1 + 2.0 * ay2 + 2.0 * ay3 + ay4);
+        }
+    }
+};
+
+void BareKernelRK4(benchmark::State& state) {
+    const int n = int(state.range(0));
+    BareKernel k(n);
+    for (auto _ : state) {
+        k.step();
+        benchmark::DoNotOptimize(k.x.data());
+        benchmark::ClobberMemory();
+    }
+    state.SetItemsProcessed(std::int64_t(state.iterations()) * n);
+    common_counters(state, n, k.dt);
+    state.counters["threads"] = 1;
+}
+
+// ---- Memory: resident bytes per particle of an engine, after its spin-up and its steps.
+
+double resident_bytes() {
+    std::ifstream in("/proc/self/statm");
+    double size = 0, resident = 0;
+    in >> size >> resident;
+    return resident * double(sysconf(_SC_PAGESIZE));
+}
+
+double heap_bytes() {
+    const struct mallinfo2 mi = mallinfo2();
+    return double(mi.uordblks + mi.hblkhd);
+}
+
+void MemoryFullPhysics(benchmark::State& state) {
+    const int n = int(state.range(0));
+    spun_cache().reset();  // no other engine alive, and its pages given back
+    const Variant v{"full_physics"};
+    const Scene s = group_scene(n, v);
+    const auto slot = slots(std::size_t(n), false);
+    malloc_trim(0);
+    const double rss0 = resident_bytes(), heap0 = heap_bytes();
+    double rss = 0, heap = 0;
+    {
+        const Threads one(1);
+        Engine e(s, StreamDomain::particle, std::size_t(n), *s.domain.length);
+        load(e.state(), s, v, slot);
+        std::uint64_t k = 0;
+        for (; k < kSpinUpSteps; ++k) e.step(k, false);
+        rss = resident_bytes(), heap = heap_bytes();
+        for (auto _ : state) e.step(k++, true);
+        rss = std::max(rss, resident_bytes()), heap = std::max(heap, heap_bytes());
+        common_counters(state, n, e.dt());
+    }
+    state.SetItemsProcessed(std::int64_t(state.iterations()) * n);
+    state.counters["threads"] = 1;
+    state.counters["bytes_per_particle"] = (rss - rss0) / n;
+    state.counters["heap_bytes_per_particle"] = (heap - heap0) / n;
+}
+
+// ---- Trajectory output: frames written by RunFileWriter into a temporary directory.
+
+constexpr int kFramesPerBlock = 10;
+
+// kFramesPerBlock frames of a spun-up full_physics group, output_stride steps apart.
+struct Frames {
+    Scene scene;
+    std::unique_ptr<Engine> engine;
+    std::vector<ParticleArrays> frames;
+    std::uint64_t steps = 0;
+};
+
+const Frames& frames_for(int n) {
+    static std::map<int, std::unique_ptr<Frames>> cache;
+    auto& f = cache[n];
+    if (f) return *f;
+    f = std::make_unique<Frames>();
+    const Variant v{"full_physics"};
+    f->scene = group_scene(n, v);
+    f->engine = std::make_unique<Engine>(f->scene, StreamDomain::particle, std::size_t(n),
+                                         *f->scene.domain.length);
+    load(f->engine->state(), f->scene, v, slots(std::size_t(n), false));
+    const Threads all(cores());
+    for (; f->steps < kSpinUpSteps; ++f->steps) f->engine->step(f->steps, false);
+    for (int k = 0; k < kFramesPerBlock; ++k) {
+        for (int j = 0; j < f->scene.run.output_stride; ++j) f->engine->step(f->steps++, true);
+        f->frames.push_back(f->engine->state());
+    }
+    return *f;
+}
+
+struct TempDir {
+    std::filesystem::path path;
+    TempDir() {
+        std::string t = (std::filesystem::temp_directory_path() / "bedload-bench-XXXXXX").string();
+        if (!mkdtemp(t.data())) throw std::runtime_error("mkdtemp failed");
+        path = t;
+    }
+    ~TempDir() {
+        std::error_code ec;
+        std::filesystem::remove_all(path, ec);
+    }
+};
+
+// One iteration: kFramesPerBlock frames, then the block flush that writes them (chunked,
+// compressed). Items = particle-frames; s_per_frame and bytes_per_frame are the figures.
+void OutputFrames(benchmark::State& state, bool float32) {
+    const int n = int(state.range(0));
+    const Frames& fr = frames_for(n);
+    Scene sc = fr.scene;
+    sc.output.float32 = float32;
+    const Derived derived = derive(sc);
+    const TempDir dir;
+    RunFileWriter w((dir.path / "run.h5").string());
+    w.begin(sc, std::size_t(n), sc.domain.length, nullptr, derived);
+    w.block(fr.engine->statistics(), fr.steps);
+    const auto size0 = std::filesystem::file_size(w.part_path());
+    double t = 0;
+    std::uint64_t frames = 0;
+    for (auto _ : state) {
+        for (const auto& f : fr.frames) {
+            w.frame(t, f);
+            t += sc.run.output_stride * sc.numerics.dt;
+        }
+        w.block(fr.engine->statistics(), fr.steps);
+        frames += fr.frames.size();
+    }
+    const auto size1 = std::filesystem::file_size(w.part_path());
+    state.SetItemsProcessed(std::int64_t(frames) * n);
+    common_counters(state, n, sc.numerics.dt);
+    state.counters["s_per_frame"] = benchmark::Counter(
+        double(frames), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+    state.counters["bytes_per_frame"] =
+        double(size1 - size0) / double(std::max<std::uint64_t>(frames, 1));
+    state.counters["raw_bytes_per_frame"] = 8.0 + 4.0 * n * (float32 ? 4 : 8);
+    state.counters["output_stride_steps"] = sc.run.output_stride;
+}
+
+// ---- The table-1 runs to convergence (target: the group run in under 1 s).
 
 Scene table1_single() {
     Scene s;
@@ -28,8 +490,8 @@ Scene table1_group() {
     return s;
 }
 
-// The table-1 single-particle run to convergence (seconds, not minutes).
 void SingleRun_table1(benchmark::State& state) {
+    const Threads one(1);
     const Scene s = table1_single();
     std::uint64_t steps = 0;
     for (auto _ : state) {
@@ -39,10 +501,10 @@ void SingleRun_table1(benchmark::State& state) {
     }
     state.SetItemsProcessed(std::int64_t(steps));
 }
-BENCHMARK(SingleRun_table1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// The table-1 group run to convergence, pre-run included.
+// Pre-run included; timing 0, 1, 2 = paper, ordered, dense.
 void GroupRun_table1(benchmark::State& state) {
+    const Threads one(1);
     Scene s = table1_group();
     s.numerics.collision_timing = CollisionTiming(state.range(0));
     std::uint64_t particle_steps = 0;
@@ -51,65 +513,98 @@ void GroupRun_table1(benchmark::State& state) {
         particle_steps += out.steps * out.n;
         state.counters["N"] = double(out.n);
         state.counters["simulated_s"] = out.simulated;
+        state.counters["converged"] = out.converged;
     }
     state.SetItemsProcessed(std::int64_t(particle_steps));
 }
-BENCHMARK(GroupRun_table1)
-    ->ArgName("timing")
-    ->Arg(0)
-    ->Arg(1)
-    ->Arg(2)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
 
-// A group at the table-1 density (8 particles per 0.21 m) scaled to N, started from
-// saltating states; steps after a 100-step spin-up. Arg 1 = 1 for the all-pairs oracle.
-Scene scaled_group(int n, double density_per_m, CollisionTiming timing) {
-    Scene s = table1_group();
-    s.numerics.collision_timing = timing;
-    const double length = n / density_per_m;
-    s.domain.length = length;
-    s.particles.count = n;
-    std::uint64_t draws = 0;
-    Stream rng{9, StreamDomain::placement, 0, &draws};
-    for (int i = 0; i < n; ++i)
-        s.particles.initial.push_back({length * (i + 0.5) / n, 0.004 * rng.uniform(0.6, 6.0),
-                                       rng.uniform(0.5, 1.1), rng.uniform(-0.3, 0.3)});
-    return s;
+// ---- Registration, in the order they run.
+
+std::string cpu_model() {
+    std::ifstream in("/proc/cpuinfo");
+    for (std::string line; std::getline(in, line);)
+        if (line.rfind("model name", 0) == 0) {
+            const auto colon = line.find(':');
+            if (colon != std::string::npos) {
+                const auto start = line.find_first_not_of(' ', colon + 1);
+                return start == std::string::npos ? "" : line.substr(start);
+            }
+        }
+    return "unknown";
 }
 
-void StepOrdered(benchmark::State& state) {
-    const int n = int(state.range(0));
-    const bool all_pairs = state.range(1) != 0;
-    const Scene s = scaled_group(n, 8 / 0.21, CollisionTiming::ordered);
-    Engine e(s, StreamDomain::particle, std::size_t(n), *s.domain.length, all_pairs);
-    for (int i = 0; i < n; ++i) {
-        e.state().x[std::size_t(i)] = s.particles.initial[std::size_t(i)].x;
-        e.state().y[std::size_t(i)] = s.particles.initial[std::size_t(i)].y;
-        e.state().u[std::size_t(i)] = s.particles.initial[std::size_t(i)].u;
-        e.state().v[std::size_t(i)] = s.particles.initial[std::size_t(i)].v;
+void register_all() {
+    benchmark::AddCustomContext("cpu_model", cpu_model());
+    benchmark::AddCustomContext("cores", std::to_string(cores()));
+    benchmark::AddCustomContext("dt_s", fmt::format("{}", Scene{}.numerics.dt));
+#ifdef BEDLOAD_ARCH_NAME
+    benchmark::AddCustomContext("bedload_arch", BEDLOAD_ARCH_NAME);
+#endif
+    benchmark::AddCustomContext("table1_particles_per_m", fmt::format("{:.6g}", kTable1Density));
+    benchmark::AddCustomContext("dense_particles_per_m",
+                                fmt::format("{:.6g}", kTable1Density * kDenseFactor));
+    benchmark::AddCustomContext("spin_up_steps", std::to_string(kSpinUpSteps));
+    benchmark::AddCustomContext("lammps_anchor_particle_steps_per_s",
+                                "16.6e6 (quoted from the issue, one core; not measured)");
+
+    // Memory first, while the heap is still small.
+    benchmark::RegisterBenchmark("Memory/full_physics", MemoryFullPhysics)
+        ->Arg(1000000)
+        ->UseRealTime();
+
+    for (int n : {1000, 10000, 100000, 1000000})
+        benchmark::RegisterBenchmark("Kernel/bare_rk4", BareKernelRK4)->Arg(n)->UseRealTime();
+
+    const auto step = [](const Variant& v, int n, int threads = 1) {
+        benchmark::RegisterBenchmark(
+            ("Step/" + v.family).c_str(),
+            [v, threads](benchmark::State& st) { step_benchmark(st, v, threads); })
+            ->Arg(n)
+            ->UseRealTime();
+    };
+    const auto threaded = [](const Variant& v, int n) {
+        for (int t : {1, 2})
+            benchmark::RegisterBenchmark(("Step/" + v.family + "_threads").c_str(),
+                                         [v, t](benchmark::State& st) { step_benchmark(st, v, t); })
+                ->Args({n, t})
+                ->ArgNames({"", "threads"})
+                ->UseRealTime();
+    };
+    const Variant full{"full_physics"};
+    const Variant all_pairs{"all_pairs", CollisionTiming::paper, false, false, true};
+    // The sweep and all pairs at each N in turn; the thread pairs reuse the spun-up engine.
+    for (int n : {10, 100, 1000, 10000, 100000, 1000000}) {
+        step(full, n);
+        if (n <= 10000) step(all_pairs, n);
+        if (n >= 100000) threaded(full, n);
     }
-    std::uint64_t k = 0;
-    for (; k < 100; ++k) e.step(k, false);
-    for (auto _ : state) e.step(k++, true);
-    state.SetItemsProcessed(std::int64_t(state.iterations()) * n);
-    state.counters["N"] = n;
-    state.counters["dt_s"] = s.numerics.dt;
-    state.counters["collisions_per_step"] =
-        benchmark::Counter(double(e.contacts().counters().particle_collisions) / double(k),
-                           benchmark::Counter::kDefaults);
+    const Variant shuffled{"full_physics_shuffled", CollisionTiming::paper, false, true};
+    for (int n : {1000, 10000, 100000, 1000000}) step(shuffled, n);
+    const Variant ordered{"full_physics_ordered", CollisionTiming::ordered};
+    for (int n : {10, 100, 1000, 10000, 100000, 1000000}) step(ordered, n);
+    const Variant dense{"dense", CollisionTiming::paper, true};
+    for (int n : {100, 1000, 10000, 100000, 1000000}) step(dense, n);
+
+    for (bool f32 : {false, true})
+        for (int n : {10000, 100000})
+            benchmark::RegisterBenchmark(
+                f32 ? "Output/trajectory_float32" : "Output/trajectory_double",
+                [f32](benchmark::State& st) { OutputFrames(st, f32); })
+                ->Arg(n)
+                ->UseRealTime();
+
+    benchmark::RegisterBenchmark("SingleRun_table1", SingleRun_table1)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
+    benchmark::RegisterBenchmark("GroupRun_table1", GroupRun_table1)
+        ->ArgName("timing")
+        ->Arg(0)
+        ->Arg(1)
+        ->Arg(2)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
 }
-BENCHMARK(StepOrdered)
-    ->ArgNames({"N", "all_pairs"})
-    ->Args({10, 0})
-    ->Args({10, 1})
-    ->Args({100, 0})
-    ->Args({100, 1})
-    ->Args({1000, 0})
-    ->Args({1000, 1})
-    ->Args({10000, 0})
-    ->Args({10000, 1})
-    ->Args({100000, 0})
-    ->UseRealTime();
+
+const bool kRegistered = (register_all(), true);
 
 }  // namespace
