@@ -274,6 +274,17 @@ double BenchRow::ns_per_item() const {
     return kNaN;
 }
 
+double BenchRow::counter(const std::string& key) const {
+    auto it = counters.find(key);
+    return it == counters.end() ? kNaN : it->second;
+}
+
+const BenchRow* Bench::find(const std::string& base, long long n, int threads) const {
+    for (const auto& r : rows)
+        if (r.base == base && r.n == n && r.threads == threads) return &r;
+    return nullptr;
+}
+
 Bench load_bench(const std::string& path) {
     if (!fs::exists(path)) throw InputError(fmt::format("--bench {}: no such file", path));
     const json j = parse_json(path, "--bench");
@@ -292,6 +303,8 @@ Bench load_bench(const std::string& path) {
         if (c.contains("num_cpus") && c["num_cpus"].is_number()) b.cpus = c["num_cpus"].get<int>();
         if (c.contains("mhz_per_cpu") && c["mhz_per_cpu"].is_number())
             b.mhz = c["mhz_per_cpu"].get<double>();
+        for (auto it = c.begin(); it != c.end(); ++it)
+            if (it.value().is_string()) b.context[it.key()] = it.value().get<std::string>();
     }
     // With repetitions, Google Benchmark adds aggregates; the median stands for the family.
     bool has_median = false;
@@ -304,8 +317,11 @@ Bench load_bench(const std::string& path) {
         };
         if (!r.is_object() || !r.contains("name") || !r["name"].is_string()) fail("no name");
         if (r.contains("error_occurred") && r["error_occurred"].is_boolean() &&
-            r["error_occurred"].get<bool>())
+            r["error_occurred"].get<bool>()) {
+            b.skipped.push_back({r.value("run_name", r["name"].get<std::string>()),
+                                 r.value("error_message", std::string("error"))});
             continue;
+        }
         const std::string run_type = r.value("run_type", "iteration");
         const std::string agg = r.value("aggregate_name", "");
         if (has_median ? (run_type != "aggregate" || agg != "median") : run_type == "aggregate")
@@ -325,13 +341,31 @@ Bench load_bench(const std::string& path) {
             row.items_per_second = r["items_per_second"].get<double>();
         if (r.contains("threads") && r["threads"].is_number())
             row.threads = r["threads"].get<int>();
+        // User counters: every other number of the row.
+        static const std::set<std::string> standard = {
+            "family_index",     "per_family_instance_index",
+            "run_type",         "repetitions",
+            "repetition_index", "threads",
+            "iterations",       "real_time",
+            "cpu_time",         "time_unit",
+            "items_per_second", "bytes_per_second",
+            "aggregate_name"};
+        for (auto it = r.begin(); it != r.end(); ++it)
+            if (it.value().is_number() && !standard.count(it.key()))
+                row.counters[it.key()] = it.value().get<double>();
         // Name components: "Family/sub/100000/real_time/threads:2".
         std::stringstream ss(row.name);
         std::string part, family;
         while (std::getline(ss, part, '/')) {
+            if (part.rfind("threads:", 0) == 0) {  // GB's threads, or an OpenMP count argument
+                const std::string t = part.substr(8);
+                if (!t.empty() && std::all_of(t.begin(), t.end(), ::isdigit))
+                    row.threads = std::max(row.threads, std::stoi(t));
+                continue;
+            }
             if (part == "real_time" || part == "process_time" || part == "manual_time" ||
-                part.rfind("threads:", 0) == 0 || part.rfind("repeats:", 0) == 0 ||
-                part.rfind("min_time:", 0) == 0 || part.rfind("iterations:", 0) == 0)
+                part.rfind("repeats:", 0) == 0 || part.rfind("min_time:", 0) == 0 ||
+                part.rfind("iterations:", 0) == 0)
                 continue;
             std::string digits = part;
             for (const char* p : {"N:", "n:", "particles:"})
@@ -343,7 +377,7 @@ Bench load_bench(const std::string& path) {
             }
             family += (family.empty() ? "" : "/") + part;
         }
-        row.family = family;
+        row.family = row.base = family;
         if (row.threads > 1) row.family += fmt::format(" ({} threads)", row.threads);
         b.rows.push_back(row);
     }

@@ -65,19 +65,27 @@ std::vector<CheckRow> load_checks(const std::string& path);
 
 // --bench JSON: Google Benchmark's output.
 struct BenchRow {
-    std::string name, family;  // family: the name without its particle count and options
-    long long n = -1;          // particle count, when the name carries one
-    int threads = 1;
+    std::string name, family;   // family: the name without its particle count and options,
+                                // " (T threads)" appended for T > 1
+    std::string base;           // the family without the thread suffix
+    long long n = -1;           // particle count, when the name carries one
+    int threads = 1;            // the JSON's "threads", or a threads:T name component
     double real_time_s = kNaN;  // per iteration
     double items_per_second = kNaN;
-    double ns_per_item() const;  // per particle-step
+    std::map<std::string, double> counters;        // user counters (N, bytes_per_particle, ...)
+    double ns_per_item() const;                    // per particle-step
+    double counter(const std::string& key) const;  // NaN when absent
 };
 struct Bench {
     fs::path file;
     std::string date, host, build_type;
     int cpus = 0;
     double mhz = kNaN;
+    std::map<std::string, std::string> context;  // every string in "context" (cpu_model, ...)
     std::vector<BenchRow> rows;
+    std::vector<std::pair<std::string, std::string>> skipped;  // name, error message
+    // The row of `base` family with `n` particles on `threads` threads, or nullptr.
+    const BenchRow* find(const std::string& base, long long n, int threads = 1) const;
 };
 Bench load_bench(const std::string& path);
 

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "engine/physics.hpp"
+#include "report/bench_targets.hpp"
 
 namespace bedload::report {
 
@@ -701,31 +702,64 @@ Figure plot_pareto(const Study& study) {
     return f;
 }
 
+// One line per family of particle-step benchmarks measured at two or more N (the sweep,
+// ordered timing, the unsorted start, dense, all pairs, each thread count), and the bare
+// kernel as a horizontal reference at its reference N, its own points beside it.
 Figure plot_cost_vs_n(const Bench& bench) {
     Figure f;
     f.name = "cost_vs_n";
     f.title = "Cost per particle-step against the number of particles (Google Benchmark)";
-    f.width = 640;
-    f.height = 440;
+    f.width = 680;
+    f.height = 460;
     f.sources.push_back(bench.file.string());
     DataFile df;
     df.comment(f.title);
+    const std::string bare = bare_family(bench);
     std::map<std::string, std::vector<const BenchRow*>> fam;
     for (const auto& r : bench.rows)
-        if (r.n > 0 && std::isfinite(r.ns_per_item())) fam[r.family].push_back(&r);
+        if (r.n > 0 && std::isfinite(r.ns_per_item()) && particle_step_family(r.base))
+            fam[r.family].push_back(&r);
+    auto escaped = [](std::string t) {
+        for (std::size_t p = 0; (p = t.find('_', p)) != std::string::npos; p += 2)
+            t.replace(p, 1, "\\_");
+        return t;
+    };
     std::vector<std::string> plots;
     int lt = 1;
+    double lo = 1e300, hi = 0;
     for (auto& [name, v] : fam) {
+        if (v.size() < 2 && (bare.empty() || v.front()->base != bare)) continue;
         std::sort(v.begin(), v.end(),
                   [](const BenchRow* a, const BenchRow* b) { return a->n < b->n; });
         const int idx = df.block(name + ": N, ns per particle-step");
-        for (const BenchRow* r : v) df.row({double(r->n), r->ns_per_item()});
-        std::string t = name;
-        for (std::size_t p = 0; (p = t.find('_', p)) != std::string::npos; p += 2)
-            t.replace(p, 1, "\\_");
+        for (const BenchRow* r : v) {
+            df.row({double(r->n), r->ns_per_item()});
+            lo = std::min(lo, double(r->n));
+            hi = std::max(hi, double(r->n));
+        }
+        if (!bare.empty() && v.front()->base == bare) {
+            plots.push_back(fmt::format(
+                "DATA index {} using 1:2 with points pt 6 ps 1.2 lc rgb \"#000000\" title \"{} "
+                "(measured N)\"",
+                idx, escaped(name)));
+            continue;
+        }
         plots.push_back(fmt::format("DATA index {} using 1:2 with linespoints lt {} title \"{}\"",
-                                    idx, (lt - 1) % 7 + 1, t));
+                                    idx, (lt - 1) % 7 + 1, escaped(name)));
         ++lt;
+    }
+    if (const BenchRow* ref = bare_reference(bench)) {
+        const int idx = df.block(
+            fmt::format("{}: the bare kernel's cost at N = {} as a horizontal reference; N, ns",
+                        ref->family, ref->n));
+        const double ns = ref->ns_per_item();
+        if (hi <= 0) lo = hi = double(ref->n);
+        df.row({lo / 2, ns});
+        df.row({hi * 2, ns});
+        plots.push_back(fmt::format(
+            "DATA index {} using 1:2 with lines dt 2 lw 2 lc rgb \"#000000\" title \"bare RK4 "
+            "kernel at N = {} ({:.3g} ns)\"",
+            idx, ref->n, ns));
     }
     if (plots.empty()) {
         df.block("no benchmark carries a particle count");

@@ -14,6 +14,7 @@
 
 #include "engine/physics.hpp"
 #include "report/analysis.hpp"
+#include "report/bench_targets.hpp"
 #include "report/checks.hpp"
 #include "report/figures.hpp"
 #include "report/inputs.hpp"
@@ -1195,12 +1196,49 @@ ReportResult write_report(const ReportOptions& o) {
     // 12. Cost against N.
     page.section("cost", "Cost against the number of particles");
     if (bench) {
+        auto ctx = [&](const char* key) {
+            auto it = bench->context.find(key);
+            return it == bench->context.end() ? std::string() : it->second;
+        };
+        std::string machine = ctx("cpu_model");
+        if (!ctx("cores").empty())
+            machine += cat(machine.empty() ? "" : ", ", ctx("cores")) + " cores";
+        else if (bench->cpus > 0)
+            machine += fmt::format("{}{} CPUs", machine.empty() ? "" : ", ", bench->cpus);
+        if (!ctx("bedload_arch").empty()) machine += cat(", build ", ctx("bedload_arch"));
+        if (!ctx("dt_s").empty()) machine += cat(", Δt = ", ctx("dt_s")) + " s";
         page.figure(
             "fig-cost", svg("cost_vs_n"),
-            fmt::format("Wall time per particle-step against N, from Google Benchmark ({}{}).{}",
+            fmt::format("Wall time per particle-step against N, from Google Benchmark ({}{}{}). "
+                        "One line per family measured at two or more N; the dashed line is the "
+                        "bare RK4 kernel (no contacts) measured in the same run.{}",
                         esc(bench->file.string()),
                         bench->date.empty() ? "" : cat(", ", esc(bench->date)),
-                        files("cost_vs_n")));
+                        machine.empty() ? "" : cat("; ", esc(machine)), files("cost_vs_n")));
+        // The issue's targets, each a ratio to a baseline measured in the same run.
+        {
+            std::vector<std::vector<std::string>> trows;
+            for (const BenchTarget& t : bench_targets(*bench))
+                trows.push_back(
+                    {t.quantity, t.measured, t.target,
+                     t.pass ? pass_html(*t.pass)
+                            : std::string(t.measured == "not measured"
+                                              ? "<span class=\"absent\">not measured</span>"
+                                              : "—"),
+                     t.compared + (t.compared.empty() || t.note.empty() ? "" : "<br>") + t.note});
+            page.table({"quantity", "measured", "target", "verdict", "from"}, trows,
+                       "The performance targets as measured ratios: each is quoted against a "
+                       "baseline measured in the same run (the machine is noisy), except the "
+                       "LAMMPS anchor, which is quoted from the issue.",
+                       {false, true, false, false, false});
+        }
+        if (!bench->skipped.empty()) {
+            std::vector<std::vector<std::string>> srows;
+            for (const auto& [name, message] : bench->skipped)
+                srows.push_back({cat("<code>", esc(name)) + "</code>", esc(message)});
+            page.table({"benchmark", "why it has no result"}, srows,
+                       "Benchmarks of the run that were skipped.");
+        }
         std::vector<std::vector<std::string>> rows;
         // Ratios against a baseline family measured in the same run (the bare kernel when present).
         std::string base_family;

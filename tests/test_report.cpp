@@ -23,6 +23,10 @@
 #include <vector>
 
 #include "report/analysis.hpp"
+#include "report/bench_targets.hpp"
+#include "report/figures.hpp"
+#include "report/inputs.hpp"
+#include "report/plots.hpp"
 #include "report/svg.hpp"
 #include "report/util.hpp"
 
@@ -236,7 +240,8 @@ Fixture build_fixture() {
             << R"({"name": "Step/full_physics/1000/real_time", "run_type": "iteration", "real_time": 30.0, "time_unit": "us", "items_per_second": 3.3e7},)"
             << R"({"name": "Step/full_physics/100000/real_time", "run_type": "iteration", "real_time": 3.2, "time_unit": "ms", "items_per_second": 3.1e7},)"
             << R"({"name": "Effects/all/1000", "run_type": "iteration", "real_time": 40.0, "time_unit": "us", "items_per_second": 2.5e7},)"
-            << R"({"name": "Effects/no_drag/1000", "run_type": "iteration", "real_time": 25.0, "time_unit": "us", "items_per_second": 4.0e7}]})";
+            << R"({"name": "Effects/no_drag/1000", "run_type": "iteration", "real_time": 25.0, "time_unit": "us", "items_per_second": 4.0e7},)"
+            << R"({"name": "Step/full_physics_shuffled/1000000/real_time", "run_type": "iteration", "error_occurred": true, "error_message": "skipped: too slow here"}]})";
         const std::string runs =
             " --single '" + fx.single.string() + "' --group '" + fx.group.string() + "'";
         r = sh(b + " report" + runs + " --media '" + fx.media.string() + "' -o '" +
@@ -552,6 +557,8 @@ TEST(ReportHtml, OptionalInputsAppearWhenGiven) {
     EXPECT_NE(html.find("the paper's setting"), std::string::npos);
     EXPECT_NE(html.find("ratio to Step/bare_kernel"), std::string::npos);
     EXPECT_NE(html.find("+15.00 ns"), std::string::npos) << "drag's cost from the on/off pair";
+    EXPECT_NE(html.find("The performance targets as measured ratios"), std::string::npos);
+    EXPECT_NE(html.find("skipped: too slow here"), std::string::npos);
     const auto s = nlohmann::json::parse(slurp(fx.extras / "summary.json"));
     ASSERT_EQ(s["checks_failed"].get<int>(), 1);
     EXPECT_EQ(s["failed"][0]["case"], "stiff drag");
@@ -811,4 +818,151 @@ TEST(Util, Sha256MatchesTheStandardVectors) {
     EXPECT_EQ(sha256_hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
     EXPECT_EQ(sha256_hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"),
               "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+}
+
+namespace {
+
+// A synthetic `make bench` output (Google Benchmark's JSON, names as bench/bench_step.cpp
+// writes them): the targets table's ratios, verdicts and missing-benchmark notes.
+const char* kSyntheticBench = R"({
+  "context": {"date": "2024-01-01T00:00:00", "host_name": "ci", "num_cpus": 2,
+              "cpu_model": "Test CPU", "cores": "2", "dt_s": "0.002", "bedload_arch": "native"},
+  "benchmarks": [
+    {"name": "Kernel/bare_rk4/100000/real_time", "run_type": "iteration", "iterations": 100,
+     "real_time": 0.7246, "cpu_time": 0.72, "time_unit": "ms", "items_per_second": 1.38e8,
+     "N": 100000, "threads": 1},
+    {"name": "Kernel/bare_rk4/10000/real_time", "run_type": "iteration", "iterations": 100,
+     "real_time": 71.0, "cpu_time": 71.0, "time_unit": "us", "items_per_second": 1.40e8},
+    {"name": "Step/full_physics/10000/real_time", "run_type": "iteration", "iterations": 10,
+     "real_time": 0.1667, "time_unit": "ms", "items_per_second": 6.0e7, "allocations_per_step": 0},
+    {"name": "Step/full_physics/100000/real_time", "run_type": "iteration", "iterations": 10,
+     "real_time": 1.818, "time_unit": "ms", "items_per_second": 5.5e7, "allocations_per_step": 0,
+     "collisions_per_step": 250},
+    {"name": "Step/full_physics/1000000/real_time", "run_type": "iteration", "iterations": 10,
+     "real_time": 25.0, "time_unit": "ms", "items_per_second": 4.0e7, "allocations_per_step": 0.5},
+    {"name": "Step/full_physics_threads/100000/threads:1/real_time", "run_type": "iteration",
+     "real_time": 1.818, "time_unit": "ms", "items_per_second": 5.5e7, "threads": 1},
+    {"name": "Step/full_physics_threads/100000/threads:2/real_time", "run_type": "iteration",
+     "real_time": 1.0, "time_unit": "ms", "items_per_second": 1.0e8, "threads": 1},
+    {"name": "Step/full_physics_threads/1000000/threads:1/real_time", "run_type": "iteration",
+     "real_time": 25.0, "time_unit": "ms", "items_per_second": 4.0e7},
+    {"name": "Step/full_physics_threads/1000000/threads:2/real_time", "run_type": "iteration",
+     "real_time": 16.7, "time_unit": "ms", "items_per_second": 6.0e7},
+    {"name": "Step/all_pairs/10000/real_time", "run_type": "iteration", "real_time": 10.0,
+     "time_unit": "ms", "items_per_second": 1.0e6},
+    {"name": "Step/all_pairs/1000/real_time", "run_type": "iteration", "real_time": 0.1,
+     "time_unit": "ms", "items_per_second": 1.0e7},
+    {"name": "Step/full_physics/1000/real_time", "run_type": "iteration", "real_time": 0.02,
+     "time_unit": "ms", "items_per_second": 5.0e7},
+    {"name": "Step/dense/100000/real_time", "run_type": "iteration", "real_time": 4.0,
+     "time_unit": "ms", "items_per_second": 2.5e7, "collisions_per_step": 5000},
+    {"name": "Step/full_physics_shuffled/100000/real_time", "run_type": "iteration",
+     "real_time": 2.0, "time_unit": "ms", "items_per_second": 5.0e7},
+    {"name": "Step/full_physics_shuffled/1000000/real_time", "run_type": "iteration",
+     "error_occurred": true, "error_message": "skipped: the first step took 1.4 s"},
+    {"name": "Memory/full_physics/1000000/real_time", "run_type": "iteration", "real_time": 30,
+     "time_unit": "ms", "items_per_second": 3.3e7, "bytes_per_particle": 150.0,
+     "heap_bytes_per_particle": 140.0},
+    {"name": "Output/trajectory_double/100000/real_time", "run_type": "iteration",
+     "real_time": 40, "time_unit": "ms", "items_per_second": 2.5e7, "s_per_frame": 0.004,
+     "bytes_per_frame": 2.0e6, "raw_bytes_per_frame": 3.2e6, "output_stride_steps": 5},
+    {"name": "GroupRun_table1/timing:0/real_time", "run_type": "iteration", "real_time": 800,
+     "time_unit": "ms", "N": 8}
+  ]})";
+
+struct SyntheticBench {
+    fs::path dir = scratch_dir("bench-targets");
+    Bench bench;
+    SyntheticBench() {
+        std::ofstream(dir / "bench.json") << kSyntheticBench;
+        bench = load_bench((dir / "bench.json").string());
+    }
+};
+
+const BenchTarget& target_named(const std::vector<BenchTarget>& v, const std::string& part) {
+    for (const auto& t : v)
+        if (t.quantity.find(part) != std::string::npos) return t;
+    throw std::runtime_error("no target row containing " + part);
+}
+
+}  // namespace
+
+TEST(BenchTargets, NamesCountersThreadsAndSkipsAreRead) {
+    const SyntheticBench s;
+    const Bench& b = s.bench;
+    EXPECT_EQ(b.context.at("cpu_model"), "Test CPU");
+    ASSERT_EQ(b.skipped.size(), 1u);
+    EXPECT_EQ(b.skipped[0].first, "Step/full_physics_shuffled/1000000/real_time");
+    const BenchRow* two = b.find("Step/full_physics_threads", 100000, 2);
+    ASSERT_NE(two, nullptr) << "threads:2 in the name is the thread count";
+    EXPECT_EQ(two->family, "Step/full_physics_threads (2 threads)");
+    const BenchRow* mem = b.find("Memory/full_physics", 1000000);
+    ASSERT_NE(mem, nullptr);
+    EXPECT_DOUBLE_EQ(mem->counter("bytes_per_particle"), 150.0);
+    EXPECT_TRUE(std::isnan(mem->counter("iterations")));
+    EXPECT_EQ(bare_family(b), "Kernel/bare_rk4");
+    ASSERT_NE(bare_reference(b), nullptr);
+    EXPECT_EQ(bare_reference(b)->n, 100000);
+}
+
+TEST(BenchTargets, RatiosAgainstTheirTargets) {
+    const SyntheticBench s;
+    const auto t = bench_targets(s.bench);
+    const auto& bare = target_named(t, "against the bare");
+    EXPECT_NEAR(bare.value, 5.5e7 / 1.38e8, 1e-12);
+    EXPECT_EQ(bare.pass, std::optional<bool>(true));  // 0.399 >= 0.36
+    const auto& lammps = target_named(t, "LAMMPS");
+    EXPECT_NEAR(lammps.value, 5.5e7 / 16.6e6, 1e-12);
+    EXPECT_EQ(lammps.pass, std::optional<bool>(true));  // 55 M/s >= 50 M/s
+    const auto& scale = target_named(t, "against N = 10<sup>4</sup>");
+    EXPECT_NEAR(scale.value, 6.0e7 / 4.0e7, 1e-12);     // cost ratio = inverse rate ratio
+    EXPECT_EQ(scale.pass, std::optional<bool>(false));  // 1.5 > 1.3
+    const auto& th5 = target_named(t, "threads against one, N = 10<sup>5</sup>");
+    EXPECT_NEAR(th5.value, 1.0e8 / 5.5e7, 1e-12);
+    EXPECT_EQ(th5.pass, std::optional<bool>(true));  // 1.82 >= 1.7
+    const auto& th6 = target_named(t, "threads against one, N = 10<sup>6</sup>");
+    EXPECT_EQ(th6.pass, std::optional<bool>(false));  // 1.5 < 1.7
+    const auto& ap = target_named(t, "All-pairs");
+    EXPECT_NEAR(ap.value, 6.0e7 / 1.0e6, 1e-9);
+    EXPECT_FALSE(ap.pass.has_value()) << "the issue sets no target for all pairs";
+    EXPECT_NE(ap.note.find("N = 10<sup>3</sup>: 5"), std::string::npos) << ap.note;
+    const auto& mem = target_named(t, "Memory per particle");
+    EXPECT_DOUBLE_EQ(mem.value, 150.0);
+    EXPECT_EQ(mem.pass, std::optional<bool>(true));
+    const auto& alloc = target_named(t, "Allocations");
+    EXPECT_DOUBLE_EQ(alloc.value, 0.5);
+    EXPECT_NE(alloc.compared.find("Step/full_physics/1000000"), std::string::npos);
+    EXPECT_EQ(alloc.pass, std::optional<bool>(false));
+    const auto& group = target_named(t, "table-1 group run");
+    EXPECT_DOUBLE_EQ(group.value, 0.8);
+    EXPECT_EQ(group.pass, std::optional<bool>(true));
+    const auto& shuffled6 = target_named(t,
+                                         "Unsorted start (index order unrelated to x order) "
+                                         "against a sorted one, N = 10<sup>6</sup>");
+    EXPECT_EQ(shuffled6.measured, "not measured");
+    EXPECT_NE(shuffled6.note.find("skipped: the first step took 1.4 s"), std::string::npos);
+    const auto& out = target_named(t, "Trajectory output (double)");
+    EXPECT_NEAR(out.value, 0.004 / 1.818e-3, 1e-9);
+    EXPECT_NE(out.note.find("2 MB per frame"), std::string::npos) << out.note;
+    EXPECT_EQ(target_named(t, "Trajectory output (float32)").measured, "not measured");
+}
+
+TEST(BenchTargets, CostFigureHasAFamilyPerLineAndTheBareKernelAsReference) {
+    const SyntheticBench s;
+    Figure f = plot_cost_vs_n(s.bench);
+    for (const char* block :
+         {": Step/full_physics: N", ": Step/full_physics_threads (2 threads): N",
+          ": Step/all_pairs: N", "horizontal reference"})
+        EXPECT_NE(f.data.find(block), std::string::npos) << block << "\n" << f.data;
+    for (const char* absent : {"Memory/", "Output/", "GroupRun", ": Step/dense"})
+        EXPECT_EQ(f.data.find(absent), std::string::npos)
+            << absent << " is not a line (one point, or not particle-steps)";
+    EXPECT_NE(f.body.find("bare RK4 kernel at N = 100000"), std::string::npos) << f.body;
+    EXPECT_NE(f.body.find("set logscale xy"), std::string::npos);
+    // gnuplot draws it.
+    FigureSet set(s.dir / "figures");
+    set.add(std::move(f));
+    set.render(1, "test");
+    for (const char* ext : {".gp", ".dat", ".svg", ".pdf", ".png"})
+        EXPECT_TRUE(fs::exists(s.dir / "figures" / (std::string("cost_vs_n") + ext))) << ext;
 }
