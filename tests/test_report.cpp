@@ -870,8 +870,10 @@ const char* kSyntheticBench = R"({
      "time_unit": "ms", "N": 8}
   ]})";
 
+// ctest runs each test in its own process, in parallel: each gets its own directory.
 struct SyntheticBench {
-    fs::path dir = scratch_dir("bench-targets");
+    fs::path dir = scratch_dir(std::string("bench-") +
+                               ::testing::UnitTest::GetInstance()->current_test_info()->name());
     Bench bench;
     SyntheticBench() {
         std::ofstream(dir / "bench.json") << kSyntheticBench;
