@@ -1,15 +1,26 @@
 # bedload: the whole pipeline, driven by make's dependency graph.
 #   make        install what is missing, build, run the paper's case, render, report
-#   make test   build everything and run every test
+#   make test   build everything and run every test (with the native/portable comparison)
+#   make test-portable   the whole test suite on the portable (x86-64-v2) build
 #   make nightly / make bench   the long validation runs / the benchmarks
 SHELL := /bin/bash
 BUILD ?= build
 BIN := $(BUILD)/bin/bedload
 OUT ?= out
 JOBS ?= 2
+# Instruction set of $(BUILD): native (this machine) or portable (x86-64-v2), docs/build.md.
 ARCH ?= native
+PORTABLE_BUILD ?= build-portable
+# The other instruction set's tree: `make test` builds its CLI alone and compares the two.
+ifeq ($(ARCH),portable)
+COMPARE_ARCH := native
+COMPARE_BUILD ?= build
+else
+COMPARE_ARCH := portable
+COMPARE_BUILD ?= $(PORTABLE_BUILD)
+endif
 
-.PHONY: all deps build test nightly bench clean FORCE
+.PHONY: all deps build test test-portable compare-cli nightly bench clean FORCE
 
 all: pipeline
 	@echo "bedload: report at $(OUT)/report/index.html and $(OUT)/report/report.pdf"
@@ -18,7 +29,13 @@ deps:
 	@scripts/install-deps
 
 $(BUILD)/CMakeCache.txt: | deps
-	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DBEDLOAD_ARCH=$(ARCH) >/dev/null
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DBEDLOAD_ARCH=$(ARCH) \
+	  -DBEDLOAD_COMPARE_BUILD_DIR=$(abspath $(COMPARE_BUILD)) >/dev/null
+
+ifneq ($(abspath $(COMPARE_BUILD)),$(abspath $(BUILD)))
+$(COMPARE_BUILD)/CMakeCache.txt: | deps
+	cmake -S . -B $(COMPARE_BUILD) -DCMAKE_BUILD_TYPE=Release -DBEDLOAD_ARCH=$(COMPARE_ARCH) >/dev/null
+endif
 
 # Always asks cmake; the binary's timestamp changes only when it is relinked.
 $(BIN): $(BUILD)/CMakeCache.txt FORCE
@@ -41,8 +58,18 @@ PIPELINE := $(RUNS)
 
 pipeline: $(PIPELINE)
 
-test: $(BIN)
+# The other instruction set's CLI alone (a few minutes the first time, incremental after).
+compare-cli: $(COMPARE_BUILD)/CMakeCache.txt
+	@echo "bedload: the $(COMPARE_ARCH) CLI in $(COMPARE_BUILD) (for the native/portable test)"
+	@set -o pipefail; cmake --build $(COMPARE_BUILD) --target bedload -j$(JOBS) 2>&1 | \
+	  { grep -v -E '^\[|^Consolidate|^-- ' || true; }
+
+test: $(BIN) compare-cli
 	cd $(BUILD) && ctest --output-on-failure -j$(JOBS)
+
+# Every test on the portable build (its own tree), compared against the native CLI.
+test-portable:
+	$(MAKE) --no-print-directory test BUILD=$(PORTABLE_BUILD) ARCH=portable
 
 # Google Benchmark: items/s = particle-steps/s (frames/s for the renderer).
 bench: $(BIN)
@@ -50,6 +77,6 @@ bench: $(BIN)
 	$(BUILD)/bin/bedload_bench --benchmark_out=$(OUT)/bench/bench.json --benchmark_out_format=json
 
 clean:
-	rm -rf $(BUILD) $(OUT)
+	rm -rf $(BUILD) $(PORTABLE_BUILD) $(OUT)
 
 FORCE:

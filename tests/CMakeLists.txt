@@ -6,3 +6,30 @@ target_compile_definitions(bedload_tests PRIVATE
   BEDLOAD_SOURCE_DIR="${CMAKE_SOURCE_DIR}" BEDLOAD_BINARY="$<TARGET_FILE:bedload>")
 include(GoogleTest)
 gtest_discover_tests(bedload_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# Native against portable (docs/build.md): the other instruction set's CLI, built alone in
+# its own tree by a setup test (a no-op when `make test` has just built it), runs the same
+# short scenes as this build's CLI, and the run files must agree within stated tolerances.
+if(BEDLOAD_ARCH STREQUAL "portable")
+  set(BEDLOAD_COMPARE_ARCH native)
+  set(_compare_default ${CMAKE_SOURCE_DIR}/build)
+else()
+  set(BEDLOAD_COMPARE_ARCH portable)
+  set(_compare_default ${CMAKE_SOURCE_DIR}/build-portable)
+endif()
+set(BEDLOAD_COMPARE_BUILD_DIR ${_compare_default} CACHE PATH
+    "Build tree of the other instruction set, for the native/portable comparison test")
+add_executable(bedload_arch_tests arch/test_arch.cpp)
+target_link_libraries(bedload_arch_tests PRIVATE bedload_engine GTest::gtest GTest::gtest_main)
+target_compile_definitions(bedload_arch_tests PRIVATE
+  BEDLOAD_BINARY="$<TARGET_FILE:bedload>"
+  BEDLOAD_COMPARE_BINARY="${BEDLOAD_COMPARE_BUILD_DIR}/bin/bedload"
+  BEDLOAD_ARCH_NAME="${BEDLOAD_ARCH}" BEDLOAD_COMPARE_ARCH="${BEDLOAD_COMPARE_ARCH}")
+add_test(NAME ArchCompare.BuildOtherCli
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+                 -DBUILD_DIR=${BEDLOAD_COMPARE_BUILD_DIR} -DARCH=${BEDLOAD_COMPARE_ARCH}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/arch/build_cli.cmake)
+set_tests_properties(ArchCompare.BuildOtherCli PROPERTIES
+  FIXTURES_SETUP other_arch_cli RUN_SERIAL TRUE TIMEOUT 1800)
+gtest_discover_tests(bedload_arch_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES FIXTURES_REQUIRED other_arch_cli TIMEOUT 300)

@@ -29,6 +29,10 @@ struct Case {
     int steps;
 };
 
+void PrintTo(const Case& c, std::ostream* os) {
+    *os << "N = " << c.n << ", " << to_string(c.timing) << " timing, " << c.steps << " steps";
+}
+
 std::string name_of(const ::testing::TestParamInfo<Case>& info) {
     return fmt::format("N{}_{}", info.param.n, to_string(info.param.timing));
 }
