@@ -212,7 +212,7 @@ Spun* spun(const Variant& v, int n, benchmark::State& state) {
     const double predicted = predicted_first_step(v.family, n);
     if (predicted > kFirstStepBudget) {
         const auto [n0, t0] = first_steps()[v.family].back();
-        state.SkipWithError(fmt::format("skipped: the first step took {:.3g} s at N = {}, so "
+        state.SkipWithError(fmt::format("the first step took {:.3g} s at N = {}, so "
                                         "about {:.0f} s is expected at N = {} (budget {} s)",
                                         t0, n0, predicted, n, kFirstStepBudget)
                                 .c_str());
@@ -548,8 +548,10 @@ void register_all() {
                                 "16.6e6 (quoted from the issue, one core; not measured)");
 
     // Memory first, while the heap is still small.
+    // A fixed iteration count: Google Benchmark calls the function once (one engine built).
     benchmark::RegisterBenchmark("Memory/full_physics", MemoryFullPhysics)
         ->Arg(1000000)
+        ->Iterations(2)
         ->UseRealTime();
 
     for (int n : {1000, 10000, 100000, 1000000})

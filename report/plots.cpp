@@ -719,12 +719,12 @@ Figure plot_cost_vs_n(const Bench& bench) {
     for (const auto& r : bench.rows)
         if (r.n > 0 && std::isfinite(r.ns_per_item()) && particle_step_family(r.base))
             fam[r.family].push_back(&r);
-    auto escaped = [](std::string t) {
-        for (std::size_t p = 0; (p = t.find('_', p)) != std::string::npos; p += 2)
-            t.replace(p, 1, "\\_");
-        return t;
+    // Legend titles are taken literally (noenhanced): family names have underscores.
+    auto legend = [](const std::string& family) {
+        return gp_quote(family.rfind("Step/", 0) == 0 ? family.substr(5) : family) + " noenhanced";
     };
     std::vector<std::string> plots;
+    std::map<std::string, int> base_lt;  // the linetype of each family's one-thread line
     int lt = 1;
     double lo = 1e300, hi = 0;
     for (auto& [name, v] : fam) {
@@ -739,13 +739,21 @@ Figure plot_cost_vs_n(const Bench& bench) {
         }
         if (!bare.empty() && v.front()->base == bare) {
             plots.push_back(fmt::format(
-                "DATA index {} using 1:2 with points pt 6 ps 1.2 lc rgb \"#000000\" title \"{} "
-                "(measured N)\"",
-                idx, escaped(name)));
+                "DATA index {} using 1:2 with points pt 6 ps 1.2 lc rgb \"#000000\" title {}", idx,
+                legend(name + " (measured N)")));
             continue;
         }
-        plots.push_back(fmt::format("DATA index {} using 1:2 with linespoints lt {} title \"{}\"",
-                                    idx, (lt - 1) % 7 + 1, escaped(name)));
+        // More threads: the one-thread family's colour, dashed, open points.
+        const auto same = base_lt.find(v.front()->base);
+        if (v.front()->threads > 1 && same != base_lt.end()) {
+            plots.push_back(fmt::format(
+                "DATA index {} using 1:2 with linespoints lt {} dt (5,3) pt 6 ps 0.8 title {}", idx,
+                same->second, legend(name)));
+            continue;
+        }
+        base_lt[v.front()->base] = (lt - 1) % 6 + 1;
+        plots.push_back(fmt::format("DATA index {} using 1:2 with linespoints lt {} title {}", idx,
+                                    (lt - 1) % 6 + 1, legend(name)));
         ++lt;
     }
     if (const BenchRow* ref = bare_reference(bench)) {
@@ -766,10 +774,10 @@ Figure plot_cost_vs_n(const Bench& bench) {
         df.row({kNaN, kNaN});
     }
     f.data = df.text();
-    std::string b = "set logscale xy\nset format x \"10^{%L}\"\n";
+    std::string b = "set logscale xy\nset format x \"10^{%L}\"\nset format y \"10^{%L}\"\n";
     b += "set xlabel \"particles  {/:Italic N}\"\nset ylabel \"wall time per particle-step  "
          "[ns]\"\n";
-    b += "set key outside right top font \",8\"\n";
+    b += "set key inside left top Left reverse font \",9\"\n";
     b += plot_command(plots, ", \\\n     ");
     f.body = b;
     return f;

@@ -859,7 +859,7 @@ const char* kSyntheticBench = R"({
     {"name": "Step/full_physics_shuffled/100000/real_time", "run_type": "iteration",
      "real_time": 2.0, "time_unit": "ms", "items_per_second": 5.0e7},
     {"name": "Step/full_physics_shuffled/1000000/real_time", "run_type": "iteration",
-     "error_occurred": true, "error_message": "skipped: the first step took 1.4 s"},
+     "error_occurred": true, "error_message": "the first step took 1.4 s"},
     {"name": "Memory/full_physics/1000000/real_time", "run_type": "iteration", "real_time": 30,
      "time_unit": "ms", "items_per_second": 3.3e7, "bytes_per_particle": 150.0,
      "heap_bytes_per_particle": 140.0},
