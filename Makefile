@@ -37,9 +37,12 @@ $(COMPARE_BUILD)/CMakeCache.txt: | deps
 	cmake -S . -B $(COMPARE_BUILD) -DCMAKE_BUILD_TYPE=Release -DBEDLOAD_ARCH=$(COMPARE_ARCH) >/dev/null
 endif
 
+# Progress lines of a build, left out of make's output (warnings and errors stay).
+BUILD_NOISE := ^\[|^Consolidate|^-- |^g?make\[[0-9]+\]: (Entering|Leaving) directory
+
 # Always asks cmake; the binary's timestamp changes only when it is relinked.
 $(BIN): $(BUILD)/CMakeCache.txt FORCE
-	@cmake --build $(BUILD) -j$(JOBS) 2>&1 | grep -v -E '^\[|^Consolidate|^-- ' || true
+	@cmake --build $(BUILD) -j$(JOBS) 2>&1 | grep -v -E '$(BUILD_NOISE)' || true
 	@test -x $(BIN)
 
 build: $(BIN)
@@ -62,7 +65,7 @@ pipeline: $(PIPELINE)
 compare-cli: $(COMPARE_BUILD)/CMakeCache.txt
 	@echo "bedload: the $(COMPARE_ARCH) CLI in $(COMPARE_BUILD) (for the native/portable test)"
 	@set -o pipefail; cmake --build $(COMPARE_BUILD) --target bedload -j$(JOBS) 2>&1 | \
-	  { grep -v -E '^\[|^Consolidate|^-- ' || true; }
+	  { grep -v -E '$(BUILD_NOISE)' || true; }
 
 test: $(BIN) compare-cli
 	cd $(BUILD) && ctest --output-on-failure -j$(JOBS)
