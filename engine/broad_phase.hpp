@@ -29,8 +29,12 @@ class BroadPhase {
             keys_.resize(n);
         }
         // Insertion sort on the previous order, ties by index: O(N) when nearly sorted.
+        // A shuffled order (a first step, say) would make it O(N^2): past a budget of
+        // moves, sort from scratch instead. Both give the one order by (x, index).
         for (std::size_t k = 0; k < n; ++k) keys_[k] = x[order_[k]];
-        for (std::size_t k = 1; k < n; ++k) {
+        std::size_t moves = 0;
+        const std::size_t budget = 16 * n + 64;
+        for (std::size_t k = 1; k < n && moves <= budget; ++k) {
             const std::uint32_t id = order_[k];
             const double key = keys_[k];
             std::size_t m = k;
@@ -41,6 +45,13 @@ class BroadPhase {
             }
             order_[m] = id;
             keys_[m] = key;
+            moves += k - m;
+        }
+        if (moves > budget) {
+            std::sort(order_.begin(), order_.end(), [&](std::uint32_t a, std::uint32_t b) {
+                return x[a] < x[b] || (x[a] == x[b] && a < b);
+            });
+            for (std::size_t k = 0; k < n; ++k) keys_[k] = x[order_[k]];
         }
         place_.resize(n);
         for (std::size_t k = 0; k < n; ++k) place_[order_[k]] = std::uint32_t(k);

@@ -122,23 +122,24 @@ struct Kernel {
     static void step_one(const Physics& p, const Rk45Control& c, const ParticleArrays& s,
                          std::size_t i, double dt, double& x, double& y, double& u, double& v) {
         const Accel accel{p};
-        double h = s.substep[i];
-        step_particle<Kind>(accel, c, s.fluct_u[i], s.fluct_v[i], dt, h, x, y, u, v);
+        double h = Kind == IntegratorKind::rk45 ? s.substep[i] : 0.0;
+        step_particle<Kind>(accel, c, Turbulence ? s.fluct_u[i] : 0.0,
+                            Turbulence ? s.fluct_v[i] : 0.0, dt, h, x, y, u, v);
     }
 
     static void acceleration(const Physics& p, const ParticleArrays& s, std::size_t i, double y,
                              double u, double v, double& ax, double& ay) {
         const Accel accel{p};
-        accel(y, u, v, s.fluct_u[i], s.fluct_v[i], ax, ay);
+        accel(y, u, v, Turbulence ? s.fluct_u[i] : 0.0, Turbulence ? s.fluct_v[i] : 0.0, ax, ay);
     }
 
     static void dense_path(const Physics& p, const Rk45Control& c, const ParticleArrays& s,
                            std::size_t i, double dt, double x, double y, double u, double v,
                            std::vector<Rk45Piece>& out) {
         const Accel accel{p};
-        double h = s.substep[i];
-        integrate_rk45(accel, c, s.fluct_u[i], s.fluct_v[i], dt, h, x, y, u, v,
-                       [&](const Rk45Piece& piece) { out.push_back(piece); });
+        double h = Kind == IntegratorKind::rk45 ? s.substep[i] : 0.0;
+        integrate_rk45(accel, c, Turbulence ? s.fluct_u[i] : 0.0, Turbulence ? s.fluct_v[i] : 0.0,
+                       dt, h, x, y, u, v, [&](const Rk45Piece& piece) { out.push_back(piece); });
     }
 };
 

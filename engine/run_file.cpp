@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -148,6 +149,8 @@ std::vector<double> optional_to_nan(const std::vector<std::optional<double>>& v)
 }  // namespace
 
 struct RunFileWriter::Impl {
+    std::chrono::steady_clock::time_point last_block_flush{};
+    std::uint64_t blocks_flushed = 0;
     H5::H5File file;
     H5::Group traj, events, stats, blocks, hops;
     Series t, x, y, u, v;
@@ -457,10 +460,17 @@ void RunFileWriter::events(const std::vector<Event>& step_events) {
 
 void RunFileWriter::block(const Statistics& stats, std::uint64_t steps) {
     Impl& m = *impl_;
+    // At most one flush a second of wall time (the first block always): a fast run
+    // would otherwise spend much of its time flushing, the one moment a SIGKILL can
+    // leave the .part unreadable. What is not flushed stays in the buffers.
+    const auto now = std::chrono::steady_clock::now();
+    if (m.blocks_flushed > 0 && now - m.last_block_flush < std::chrono::seconds(1)) return;
     m.flush_buffers();
     m.write_stats(stats);
     set_attr_int(m.file, "steps_written", std::int64_t(steps));
     m.file.flush(H5F_SCOPE_GLOBAL);
+    m.last_block_flush = std::chrono::steady_clock::now();
+    ++m.blocks_flushed;
 }
 
 void RunFileWriter::finish(const RunOutcome& o, const Statistics& stats) {

@@ -50,7 +50,7 @@ Engine::Engine(const Scene& scene, StreamDomain domain, std::size_t n, double le
       stats_(scene, physics_.mass, n, length),
       domain_(domain),
       dt_(scene.numerics.dt) {
-    state_.resize(n);
+    state_.resize(n, scene.effects.turbulence, scene.numerics.integrator == IntegratorKind::rk45);
     scheduler_.set_periodic(periodic_);
     scheduler_.set_dynamics(dynamics_);
     events_.reserve(64);

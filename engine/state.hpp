@@ -26,14 +26,17 @@ struct ParticleArrays {
 
     std::size_t size() const { return x.size(); }
 
-    void resize(std::size_t n) {
-        for (auto* a : {&x, &y, &u, &v, &x_end, &y_end, &u_end, &v_end, &patch_origin, &fluct_u,
-                        &fluct_v, &substep})
+    // The turbulence and rk45 arrays stay empty in runs without them (memory per particle).
+    void resize(std::size_t n, bool turbulence = true, bool adaptive_steps = true) {
+        for (auto* a : {&x, &y, &u, &v, &x_end, &y_end, &u_end, &v_end, &patch_origin})
             a->assign(n, 0.0);
+        fluct_u.assign(turbulence ? n : 0, 0.0);
+        fluct_v.assign(turbulence ? n : 0, 0.0);
+        substep.assign(adaptive_steps ? n : 0, 0.0);
         id.resize(n);
         for (std::size_t i = 0; i < n; ++i) id[i] = i;
         draws.assign(n, 0);
-        turbulence_draws.assign(n, 0);
+        turbulence_draws.assign(turbulence ? n : 0, 0);
         resting.assign(n, 0);
         wraps.assign(n, 0);
         patch_active.assign(n, 0);

@@ -76,7 +76,8 @@ TEST(Effects, TurbulenceDrawsFromItsOwnStreamAndLeavesTheBedPhases) {
                 if (ev.kind == EventKind::bed_impact) out.impacts.push_back(ev);
         }
         out.draws = e.state().draws[0];
-        out.turbulence_draws = e.state().turbulence_draws[0];
+        out.turbulence_draws =
+            e.state().turbulence_draws.empty() ? 0 : e.state().turbulence_draws[0];
         return out;
     };
     const Scene off = table1();
