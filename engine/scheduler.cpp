@@ -39,6 +39,17 @@ ContactScheduler::ContactScheduler(const Scene& scene, const Physics& physics,
     found_.resize(std::size_t(max_threads()));
 }
 
+void ContactScheduler::reserve(std::size_t n) {
+    const std::size_t contacts = 256 + n / 8;  // ~50x the table-1 contacts per step
+    path_of_.assign(n, -1);
+    paths_.reserve(dense_mode_ ? n + contacts : contacts);
+    touched_.reserve(dense_mode_ ? n + contacts : contacts);
+    heap_.reserve(2 * contacts);
+    paper_done_.reserve(contacts);
+    found_.resize(std::size_t(max_threads()));
+    for (auto& found : found_) found.reserve(contacts);
+}
+
 void ContactScheduler::begin_step(ParticleArrays& s, double t, std::vector<Event>& events) {
     const std::size_t n = s.size();
     const double d = physics_.d;
@@ -304,6 +315,41 @@ void ContactScheduler::find_pair_candidates(const ParticleArrays& s) {
         max_over_chunks(s.size(), counters_.max_overlap, [&](std::size_t first, std::size_t last) {
             std::vector<Candidate>& found = found_[std::size_t(thread_id())];
             double overlap = 0.0;
+            const auto visit = [&](std::size_t k, std::size_t m, double shift, double lo_i,
+                                   double hi_i, double lo_j, double hi_j) {
+                const std::uint32_t i = order[k], j = order[m];
+                if (keys[m] + shift - keys[k] < d) {
+                    const double dx = keys[k] - keys[m] - shift, dy = s.y[i] - s.y[j];
+                    overlap = std::max(overlap, d - std::sqrt(dx * dx + dy * dy));
+                }
+                // The swept x ranges, on the nearest image, must come within d, and (for
+                // chords) the swept heights too.
+                if (lo_j + shift > hi_i + d || lo_i > hi_j + shift + d) return;
+                if (path_of_[i] < 0 && path_of_[j] < 0 &&
+                    (std::min(s.y[j], s.y_end[j]) > std::max(s.y[i], s.y_end[i]) + d ||
+                     std::min(s.y[i], s.y_end[i]) > std::max(s.y[j], s.y_end[j]) + d))
+                    return;
+                schedule_pair(s, i, j, found);
+            };
+            if (!dense_mode_) {
+                // No particle has a record yet: every path is its chord, and x_start is
+                // the sorted key, so the sweep reads only the keys and x_end.
+                const double* xe = s.x_end.data();
+                const std::uint8_t* resting = s.resting.data();
+                broad_.sweep_pairs(
+                    first, last, window,
+                    [&](std::size_t k) {
+                        const std::uint32_t i = order[k];
+                        return resting[i] ? -inf : std::max(keys[k], xe[i]) + reach;
+                    },
+                    [&](std::size_t k, std::size_t m, double shift) {
+                        const std::uint32_t i = order[k], j = order[m];
+                        if (resting[i] || resting[j]) return;
+                        visit(k, m, shift, std::min(keys[k], xe[i]), std::max(keys[k], xe[i]),
+                              std::min(keys[m], xe[j]), std::max(keys[m], xe[j]));
+                    });
+                return overlap;
+            }
             broad_.sweep_pairs(
                 first, last, window,
                 [&](std::size_t k) {
@@ -313,20 +359,7 @@ void ContactScheduler::find_pair_candidates(const ParticleArrays& s) {
                 [&](std::size_t k, std::size_t m, double shift) {
                     const std::uint32_t i = order[k], j = order[m];
                     if (s.resting[i] || s.resting[j]) return;
-                    if (keys[m] + shift - keys[k] < d) {
-                        const double dx = s.x[i] - s.x[j] - shift, dy = s.y[i] - s.y[j];
-                        overlap = std::max(overlap, d - std::sqrt(dx * dx + dy * dy));
-                    }
-                    // The swept x ranges, on the nearest image, must come within d, and
-                    // (for chords) the swept heights too.
-                    if (hull_lo(s, j) + shift > hull_hi(s, i) + d ||
-                        hull_lo(s, i) > hull_hi(s, j) + shift + d)
-                        return;
-                    if (path_of_[i] < 0 && path_of_[j] < 0 &&
-                        (std::min(s.y[j], s.y_end[j]) > std::max(s.y[i], s.y_end[i]) + d ||
-                         std::min(s.y[i], s.y_end[i]) > std::max(s.y[j], s.y_end[j]) + d))
-                        return;
-                    schedule_pair(s, i, j, found);
+                    visit(k, m, shift, hull_lo(s, i), hull_hi(s, i), hull_lo(s, j), hull_hi(s, j));
                 });
             return overlap;
         });

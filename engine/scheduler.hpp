@@ -37,6 +37,9 @@ class ContactScheduler {
                      StreamDomain stream_domain, bool all_pairs_broad_phase = false);
 
     void set_periodic(const PeriodicX& periodic) { periodic_ = periodic; }
+    // Sizes the working arrays for n particles up front, generously (untouched capacity
+    // costs address space, not memory), so that steps do not allocate.
+    void reserve(std::size_t n);
     // The integrator, needed by dense timing to integrate the motion after a contact.
     void set_dynamics(const Dynamics& dynamics) { dynamics_ = &dynamics; }
 

@@ -53,7 +53,8 @@ Engine::Engine(const Scene& scene, StreamDomain domain, std::size_t n, double le
     state_.resize(n, scene.effects.turbulence, scene.numerics.integrator == IntegratorKind::rk45);
     scheduler_.set_periodic(periodic_);
     scheduler_.set_dynamics(dynamics_);
-    events_.reserve(64);
+    events_.reserve(256 + n / 8);  // a step's events; see ContactScheduler::reserve
+    scheduler_.reserve(n);
 }
 
 void Engine::step(std::uint64_t step_index, bool counting) {

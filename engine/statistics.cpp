@@ -59,6 +59,12 @@ Statistics::Statistics(const Scene& scene, double mass, std::size_t n, double do
     hop_open_.assign(n, 0);
     sequence_open_.assign(n, 0);
     sequence_hops_.assign(n, 0);
+    // Up to the cap at once, so that a step never grows them (address space only until
+    // used).
+    hops_.reserve(kMaxStoredHops);
+    partials_.resize(chunks(n));
+    for (auto& part : partials_) part.occupancy.assign(bins_, 0.0), part.sum_u.assign(bins_, 0.0);
+    sequence_lengths_.reserve(kMaxStoredHops);
 }
 
 std::vector<double> Statistics::bin_centres_d() const {
