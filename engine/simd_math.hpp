@@ -21,8 +21,15 @@ extern double expm1(double) noexcept;
 
 namespace bedload {
 
-// Particles are integrated in blocks of this many lanes (a 512-bit vector of doubles).
-// A partial last block is padded, so no particle ever takes a scalar remainder loop.
+// Doubles per vector register of the build's instruction set: the kernels' simdlen, and
+// the width of the padded last block. (GCC 12 does not vectorise the kernels for the
+// portable x86-64-v2 build at all: there they call the scalar log, docs/build.md.)
+#if defined(__AVX512F__)
 inline constexpr std::size_t kSimdLanes = 8;
+#elif defined(__AVX__)
+inline constexpr std::size_t kSimdLanes = 4;
+#else
+inline constexpr std::size_t kSimdLanes = 2;
+#endif
 
 }  // namespace bedload

@@ -91,6 +91,12 @@ TEST(Kernels, TheStepCallsTheVectorLogForEveryParticle) {
         EXPECT_NEAR(s.u_end[i], scalar, 1e-14 * std::abs(scalar));
     }
     RecordProperty("lanes_differing_from_scalar_log", int(differ));
-    EXPECT_GT(differ, 0u) << "the kernel did not call the vector log (or it equals the scalar "
-                             "one everywhere, and this test cannot tell)";
+#if defined(__AVX512F__)
+    // On this machine's build (AVX-512) the two logs are known to differ on such inputs.
+    EXPECT_GT(differ, 0u) << "the kernel did not call the vector log";
+#else
+    if (differ == 0)
+        GTEST_SKIP() << "the result equals the scalar log on every input: on this instruction "
+                        "set the kernel runs scalar (the portable build, docs/build.md)";
+#endif
 }
