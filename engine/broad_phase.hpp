@@ -4,7 +4,7 @@
 //  - sweep_pairs: every pair closer in x than a reach, by a forward scan from each
 //    particle's place in the order (no search, cache-friendly), each pair once;
 //  - for_each_near: the particles in an x window around one particle, scanning out
-//    from its sorted place (after a contact); for_each_in does it by binary search.
+//    from its sorted place (after a contact).
 // `all_pairs` is the test oracle and the benchmark's baseline.
 #pragma once
 #include <algorithm>
@@ -90,22 +90,6 @@ class BroadPhase {
         }
     }
 
-    // Calls f(j) for every particle whose start x lies in [lo, hi], periodic images included.
-    template <class F>
-    void for_each_in(double lo, double hi, F&& f) const {
-        const std::size_t n = order_.size();
-        if (all_pairs_ || (periodic_.enabled && hi - lo >= periodic_.length)) {
-            for (std::size_t k = 0; k < n; ++k) f(order_[k]);
-            return;
-        }
-        scan(lo, hi, f);
-        if (periodic_.enabled) {
-            const double len = periodic_.length;
-            if (lo < 0.0) scan(lo + len, std::min(hi + len, len), f);
-            if (hi >= len) scan(std::max(lo - len, 0.0), hi - len, f);
-        }
-    }
-
     // Calls f(j) for every particle j != i whose start x lies in [lo, hi], periodic
     // images included, by scanning outward from i's sorted place (no search): the
     // query after a contact. Requires lo <= x_i <= hi.
@@ -146,13 +130,6 @@ class BroadPhase {
     bool all_pairs() const { return all_pairs_; }
 
   private:
-    template <class F>
-    void scan(double lo, double hi, F& f) const {
-        auto first = std::lower_bound(keys_.begin(), keys_.end(), lo);
-        for (auto it = first; it != keys_.end() && *it <= hi; ++it)
-            f(order_[std::size_t(it - keys_.begin())]);
-    }
-
     bool all_pairs_;
     PeriodicX periodic_;
     std::vector<std::uint32_t> order_;

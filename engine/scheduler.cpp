@@ -409,7 +409,6 @@ void ContactScheduler::resolve(ParticleArrays& s, double t, double dt, std::vect
     if (path_of_.size() != n) path_of_.assign(n, -1);
     if (found_.size() < std::size_t(max_threads())) found_.resize(std::size_t(max_threads()));
     paper_done_.clear();
-    max_excursion_ = 0.0;
     pieces_.clear();
     if (dense_mode_) {
         // The integrated path through both ends: the dense timing of spec 1.4.
