@@ -281,8 +281,11 @@ void step_benchmark(benchmark::State& state, const Variant& v, int threads) {
 // Same equations as engine/forces.hpp and engine/flow.hpp: a = k (U(y) - u, -v) - (0, g'),
 // k = a|w| + b, U(y) = (u*/kappa) ln(30 (y - y0)/ks), 0 where 30 (y - y0)/ks <= 1: written as
 // ln(max(arg, 1)) so that the loop has no branch and calls the vector log.
+// Like the engine's kernel it reads the start-of-step state and writes the end-of-step
+// arrays, and every step starts from the same saltating states. (Advancing in place with no
+// bed, the grains would fall for ever and u decay into subnormals, which cost ~4x here.)
 struct BareKernel {
-    std::vector<double> x, y, u, v;
+    std::vector<double> x, y, u, v, x_end, y_end, u_end, v_end;
     double dt, quad, lin, grav, uk, y0, c30;
 
     explicit BareKernel(int n) {
@@ -296,7 +299,7 @@ struct BareKernel {
         y0 = p.flow.origin;
         c30 = 30.0 / p.flow.roughness;
         const auto nn = std::size_t(n);
-        x.resize(nn), y.resize(nn), u.resize(nn), v.resize(nn);
+        for (auto* a : {&x, &y, &u, &v, &x_end, &y_end, &u_end, &v_end}) a->resize(nn);
         for (std::size_t i = 0; i < nn; ++i) {
             const InitialState st = slot_state(i, nn, n / kTable1Density, 1);
             x[i] = st.x, y[i] = st.y, u[i] = st.u, v[i] = st.v;
@@ -305,10 +308,14 @@ struct BareKernel {
 
     void step() {
         const std::size_t n = x.size();
-        double* __restrict px = x.data();
-        double* __restrict py = y.data();
-        double* __restrict pu = u.data();
-        double* __restrict pv = v.data();
+        const double* __restrict px = x.data();
+        const double* __restrict py = y.data();
+        const double* __restrict pu = u.data();
+        const double* __restrict pv = v.data();
+        double* __restrict qx = x_end.data();
+        double* __restrict qy = y_end.data();
+        double* __restrict qu = u_end.data();
+        double* __restrict qv = v_end.data();
         const double h = dt, h2 = 0.5 * dt, h6 = dt / 6.0;
         const double a = quad, b = lin, g = grav, k_u = uk, o = y0, c = c30;
 #pragma omp simd
@@ -329,10 +336,10 @@ struct BareKernel {
             accel(y1 + h2 * v2, u3, v3, ax3, ay3);
             const double u4 = u1 + h * ax3, v4 = v1 + h * ay3;
             accel(y1 + h * v3, u4, v4, ax4, ay4);
-            px[i] += h6 * (u1 + 2.0 * u2 + 2.0 * u3 + u4);
-            py[i] = y1 + h6 * (v1 + 2.0 * v2 + 2.0 * v3 + v4);
-            pu[i] = u1 + h6 * (ax1 + 2.0 * ax2 + 2.0 * ax3 + ax4);
-            pv[i] = v1 + h6 * (ay1 + 2.0 * ay2 + 2.0 * ay3 + ay4);
+            qx[i] = px[i] + h6 * (u1 + 2.0 * u2 + 2.0 * u3 + u4);
+            qy[i] = y1 + h6 * (v1 + 2.0 * v2 + 2.0 * v3 + v4);
+            qu[i] = u1 + h6 * (ax1 + 2.0 * ax2 + 2.0 * ax3 + ax4);
+            qv[i] = v1 + h6 * (ay1 + 2.0 * ay2 + 2.0 * ay3 + ay4);
         }
     }
 };
@@ -342,7 +349,7 @@ void BareKernelRK4(benchmark::State& state) {
     BareKernel k(n);
     for (auto _ : state) {
         k.step();
-        benchmark::DoNotOptimize(k.x.data());
+        benchmark::DoNotOptimize(k.x_end.data());
         benchmark::ClobberMemory();
     }
     state.SetItemsProcessed(std::int64_t(state.iterations()) * n);

@@ -9,9 +9,11 @@
 #pragma once
 #include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "engine/boundaries.hpp"
+#include "engine/parallel.hpp"
 
 namespace bedload {
 
@@ -31,7 +33,7 @@ class BroadPhase {
         // Insertion sort on the previous order, ties by index: O(N) when nearly sorted.
         // A shuffled order (a first step, say) would make it O(N^2): past a budget of
         // moves, sort from scratch instead. Both give the one order by (x, index).
-        for (std::size_t k = 0; k < n; ++k) keys_[k] = x[order_[k]];
+        gather_keys(x);
         std::size_t moves = 0;
         const std::size_t budget = 16 * n + 64;
         for (std::size_t k = 1; k < n && moves <= budget; ++k) {
@@ -51,10 +53,12 @@ class BroadPhase {
             std::sort(order_.begin(), order_.end(), [&](std::uint32_t a, std::uint32_t b) {
                 return x[a] < x[b] || (x[a] == x[b] && a < b);
             });
-            for (std::size_t k = 0; k < n; ++k) keys_[k] = x[order_[k]];
+            gather_keys(x);
         }
         place_.resize(n);
-        for (std::size_t k = 0; k < n; ++k) place_[order_[k]] = std::uint32_t(k);
+        for_chunks(n, [&](std::size_t first, std::size_t last) {
+            for (std::size_t k = first; k < last; ++k) place_[order_[k]] = std::uint32_t(k);
+        });
     }
 
     std::size_t size() const { return order_.size(); }
@@ -79,15 +83,27 @@ class BroadPhase {
                     f(k, m, periodic_.image_shift(keys_[k], keys_[m]));
             return;
         }
-        const double len = periodic_.enabled ? periodic_.length : 0.0;
-        for (std::size_t k = k_begin; k < k_end; ++k) {
-            const double stop = limit(k);
-            std::size_t m = k + 1;
-            for (; m < n && keys_[m] <= stop; ++m) f(k, m, 0.0);
-            if (m < n || !periodic_.enabled) continue;
-            // Past x = L: the images of the first particles, up to (not including) k.
-            for (m = 0; m < k && keys_[m] + len <= stop; ++m) f(k, m, len);
-        }
+        for (std::size_t k = k_begin; k < k_end; ++k) sweep_from(k, limit(k), f);
+    }
+
+    // The start x of the place after k in the sweep's direction, on its image: the test
+    // that decides whether sweep_from(k, stop, f) finds anyone (when not sweeps_all).
+    double next_key(std::size_t k) const {
+        if (k + 1 < order_.size()) return keys_[k + 1];
+        return periodic_.enabled ? keys_[0] + periodic_.length
+                                 : std::numeric_limits<double>::infinity();
+    }
+
+    // One place of sweep_pairs: f(k, m, shift) for the places m ahead of k up to `stop`.
+    template <class F>
+    void sweep_from(std::size_t k, double stop, F&& f) const {
+        const std::size_t n = order_.size();
+        std::size_t m = k + 1;
+        for (; m < n && keys_[m] <= stop; ++m) f(k, m, 0.0);
+        if (m < n || !periodic_.enabled) return;
+        // Past x = L: the images of the first particles, up to (not including) k.
+        const double len = periodic_.length;
+        for (m = 0; m < k && keys_[m] + len <= stop; ++m) f(k, m, len);
     }
 
     // Calls f(j) for every particle j != i whose start x lies in [lo, hi], periodic
@@ -126,10 +142,30 @@ class BroadPhase {
     }
 
     const std::vector<std::uint32_t>& order() const { return order_; }
+    // Prefetch hints for the contact loop: i's place, then the order and keys around it.
+    void prefetch_place(std::uint32_t i) const {
+        if (i < place_.size()) __builtin_prefetch(&place_[i]);
+    }
+    void prefetch_near(std::uint32_t i) const {
+        if (i >= place_.size()) return;
+        const std::size_t k = place_[i];
+        __builtin_prefetch(&keys_[k]);
+        __builtin_prefetch(&order_[k]);
+    }
     const std::vector<double>& keys() const { return keys_; }
     bool all_pairs() const { return all_pairs_; }
 
   private:
+    void gather_keys(const std::vector<double>& x) {
+        for_chunks(order_.size(), [&](std::size_t first, std::size_t last) {
+            const std::uint32_t* __restrict order = order_.data() + first;
+            double* __restrict keys = keys_.data() + first;
+            const double* __restrict from = x.data();
+#pragma omp simd
+            for (std::size_t c = 0; c < last - first; ++c) keys[c] = from[order[c]];
+        });
+    }
+
     bool all_pairs_;
     PeriodicX periodic_;
     std::vector<std::uint32_t> order_;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "engine/parallel.hpp"
@@ -20,6 +21,29 @@ constexpr std::uint32_t kMaxBedContactsPerStep = 16;
 std::uint64_t pair_key(std::uint32_t i, std::uint32_t j) {
     return (std::uint64_t(std::min(i, j)) << 32) | std::max(i, j);
 }
+// A prefetch the optimiser keeps: GCC 12's dead-code pass drops __builtin_prefetch calls
+// when a function holds more than a few of them.
+inline void prefetch(const void* p) {
+#if defined(__x86_64__)
+    asm volatile("prefetcht0 %0" : : "m"(*static_cast<const char*>(p)));
+#else
+    __builtin_prefetch(p);
+#endif
+}
+// Brings particle i's fields towards the cache: a contact reads a dozen arrays at one
+// index, and without this each is a separate miss (the bed stage at N >= 1e5).
+void prefetch_particle(const ParticleArrays& s, std::uint32_t i) {
+    for (const std::vector<double>* a : {&s.x, &s.y, &s.u, &s.v, &s.x_end, &s.y_end, &s.u_end,
+                                         &s.v_end, &s.patch_origin})
+        prefetch(a->data() + i);
+    prefetch(s.id.data() + i);
+    prefetch(s.draws.data() + i);
+    prefetch(s.patch_count.data() + i);
+    prefetch(s.patch_active.data() + i);
+    prefetch(s.resting.data() + i);
+}
+// How far ahead of the particle being handled its successors are prefetched.
+constexpr std::size_t kPrefetchAhead = 6;
 }  // namespace
 
 ContactScheduler::ContactScheduler(const Scene& scene, const Physics& physics,
@@ -37,6 +61,8 @@ ContactScheduler::ContactScheduler(const Scene& scene, const Physics& physics,
       paper_mode_(scene.numerics.collision_timing == CollisionTiming::paper),
       dense_mode_(scene.numerics.collision_timing == CollisionTiming::dense) {
     found_.resize(std::size_t(max_threads()));
+    scratch_.resize(std::size_t(max_threads()));
+    for (Scratch& sc : scratch_) sc.reach_hi.resize(kChunk), sc.picked.resize(kChunk);
 }
 
 void ContactScheduler::reserve(std::size_t n) {
@@ -45,9 +71,13 @@ void ContactScheduler::reserve(std::size_t n) {
     paths_.reserve(dense_mode_ ? n + contacts : contacts);
     touched_.reserve(dense_mode_ ? n + contacts : contacts);
     heap_.reserve(2 * contacts);
+    initial_.reserve(2 * contacts);
+    pool_.reserve(4 * contacts);
     paper_done_.reserve(contacts);
     found_.resize(std::size_t(max_threads()));
     for (auto& found : found_) found.reserve(contacts);
+    scratch_.resize(std::size_t(max_threads()));
+    for (Scratch& sc : scratch_) sc.reach_hi.resize(kChunk), sc.picked.resize(kChunk);
 }
 
 void ContactScheduler::begin_step(ParticleArrays& s, double t, std::vector<Event>& events) {
@@ -61,8 +91,14 @@ void ContactScheduler::begin_step(ParticleArrays& s, double t, std::vector<Event
     const double y_pick = scene_.particles.pickup_y_d * d;
     const double u_pick = scene_.particles.pickup_u_ustar * physics_.flow.u_star;
     const double v_pick = scene_.particles.pickup_v_ustar * physics_.flow.u_star;
-    for (std::uint32_t i = 0; i < n; ++i) {
-        if (!s.resting[i]) continue;
+    // Resting particles are few: memchr finds them a vector at a time.
+    const std::uint8_t* resting = s.resting.data();
+    const auto next_resting = [&](std::size_t from) {
+        const void* hit = from < n ? std::memchr(resting + from, 1, n - from) : nullptr;
+        return hit ? std::size_t(static_cast<const std::uint8_t*>(hit) - resting) : n;
+    };
+    for (std::size_t k = next_resting(0); k < n; k = next_resting(k + 1)) {
+        const auto i = std::uint32_t(k);
         bool blocked = false;
         if (pairs_on_) {
             broad_.for_each_near(i, s.x[i] - d, s.x[i] + d, [&](std::uint32_t j) {
@@ -114,8 +150,9 @@ void ContactScheduler::replace_path(ParticleArrays& s, std::uint32_t i, const Se
 }
 
 void ContactScheduler::push(const Candidate& c) {
-    heap_.push_back(c);
-    std::push_heap(heap_.begin(), heap_.end(), std::greater<Candidate>());
+    heap_.push_back(HeapKey{c.r, c.i, c.j, std::uint32_t(pool_.size()), c.kind});
+    pool_.push_back(c);
+    std::push_heap(heap_.begin(), heap_.end(), std::greater<HeapKey>());
 }
 
 void ContactScheduler::schedule_bed(ParticleArrays& s, std::uint32_t i,
@@ -289,14 +326,41 @@ void ContactScheduler::prepare(ParticleArrays& s) {
     // excursion in x, and the bed contacts of particles whose path comes down to the
     // bed. Most particles are in flight above the bed, and the chord's low end says so.
     const double level = bed_.contact_level;
+    if (dense_mode_) {
+        max_excursion_ = max_over_chunks(s.size(), 0.0, [&](std::size_t first, std::size_t last) {
+            std::vector<Candidate>& found = found_[std::size_t(thread_id())];
+            double worst = 0.0;
+            for (std::size_t k = first; k < last; ++k) {
+                const auto i = std::uint32_t(k);
+                worst = std::max({worst, s.x[i] - hull_lo(s, i), hull_hi(s, i) - s.x[i]});
+                if (bed_on_) schedule_bed(s, i, found);
+            }
+            return worst;
+        });
+        return;
+    }
+    // Paper and ordered timing: every path is still its chord, so both questions are
+    // branch-free passes over the arrays, and only the picked particles do scalar work.
     max_excursion_ = max_over_chunks(s.size(), 0.0, [&](std::size_t first, std::size_t last) {
-        std::vector<Candidate>& found = found_[std::size_t(thread_id())];
+        const double* __restrict x = s.x.data();
+        const double* __restrict xe = s.x_end.data();
+        const double* __restrict y = s.y.data();
+        const double* __restrict ye = s.y_end.data();
+        const std::uint8_t* __restrict resting = s.resting.data();
         double worst = 0.0;
-        for (std::size_t k = first; k < last; ++k) {
-            const auto i = std::uint32_t(k);
-            worst = std::max({worst, s.x[i] - hull_lo(s, i), hull_hi(s, i) - s.x[i]});
-            if (bed_on_ && (path_of_[i] >= 0 || std::min(s.y[i], s.y_end[i]) <= level))
-                schedule_bed(s, i, found);
+#pragma omp simd reduction(max : worst)
+        for (std::size_t i = first; i < last; ++i) worst = std::max(worst, std::abs(xe[i] - x[i]));
+        if (!bed_on_) return worst;
+        std::uint32_t* picked = scratch_[std::size_t(thread_id())].picked.data();
+        std::size_t count = 0;
+        for (std::size_t i = first; i < last; ++i) {
+            picked[count] = std::uint32_t(i);
+            count += (std::min(y[i], ye[i]) <= level) & (resting[i] == 0);
+        }
+        std::vector<Candidate>& found = found_[std::size_t(thread_id())];
+        for (std::size_t c = 0; c < count; ++c) {
+            if (c + kPrefetchAhead < count) prefetch_particle(s, picked[c + kPrefetchAhead]);
+            schedule_bed(s, picked[c], found);
         }
         return worst;
     });
@@ -334,20 +398,48 @@ void ContactScheduler::find_pair_candidates(const ParticleArrays& s) {
             if (!dense_mode_) {
                 // No particle has a record yet: every path is its chord, and x_start is
                 // the sorted key, so the sweep reads only the keys and x_end.
-                const double* xe = s.x_end.data();
-                const std::uint8_t* resting = s.resting.data();
-                broad_.sweep_pairs(
-                    first, last, window,
-                    [&](std::size_t k) {
-                        const std::uint32_t i = order[k];
-                        return resting[i] ? -inf : std::max(keys[k], xe[i]) + reach;
-                    },
-                    [&](std::size_t k, std::size_t m, double shift) {
-                        const std::uint32_t i = order[k], j = order[m];
-                        if (resting[i] || resting[j]) return;
-                        visit(k, m, shift, std::min(keys[k], xe[i]), std::max(keys[k], xe[i]),
-                              std::min(keys[m], xe[j]), std::max(keys[m], xe[j]));
-                    });
+                const double* __restrict xe = s.x_end.data();
+                const std::uint8_t* __restrict resting = s.resting.data();
+                const auto pair = [&](std::size_t k, std::size_t m, double shift) {
+                    const std::uint32_t i = order[k], j = order[m];
+                    if (resting[i] || resting[j]) return;
+                    visit(k, m, shift, std::min(keys[k], xe[i]), std::max(keys[k], xe[i]),
+                          std::min(keys[m], xe[j]), std::max(keys[m], xe[j]));
+                };
+                const auto limit = [&](std::size_t k) {
+                    const std::uint32_t i = order[k];
+                    return resting[i] ? -inf : std::max(keys[k], xe[i]) + reach;
+                };
+                if (broad_.sweeps_all(window)) {
+                    broad_.sweep_pairs(first, last, window, limit, pair);
+                    return overlap;
+                }
+                // The layer is dilute: most places have no one within reach ahead. A
+                // vector pass computes every reach, a branch-free pass picks the places
+                // whose next neighbour lies within it, and only those are swept.
+                Scratch& sc = scratch_[std::size_t(thread_id())];
+                double* __restrict hi = sc.reach_hi.data();
+                std::uint32_t* __restrict picked = sc.picked.data();
+                const std::size_t width = last - first;
+                const std::uint32_t* __restrict place_order = order + first;
+                const double* __restrict place_key = keys + first;
+                const double reach_c = reach;
+#pragma omp simd
+                for (std::size_t c = 0; c < width; ++c)
+                    hi[c] = std::max(place_key[c], xe[place_order[c]]) + reach_c;
+                // Resting particles sweep no one (and are skipped as partners).
+                std::size_t count = 0;
+                const std::size_t inner = std::min(last, s.size() - 1);
+                for (std::size_t k = first; k < inner; ++k) {
+                    picked[count] = std::uint32_t(k);
+                    count += (keys[k + 1] <= hi[k - first]) & (resting[order[k]] == 0);
+                }
+                for (std::size_t k = inner; k < last; ++k) {  // the last place: its next is an image
+                    picked[count] = std::uint32_t(k);
+                    count += (broad_.next_key(k) <= hi[k - first]) & (resting[order[k]] == 0);
+                }
+                for (std::size_t c = 0; c < count; ++c)
+                    broad_.sweep_from(picked[c], hi[picked[c] - first], pair);
                 return overlap;
             }
             broad_.sweep_pairs(
@@ -367,12 +459,32 @@ void ContactScheduler::find_pair_candidates(const ParticleArrays& s) {
 
 void ContactScheduler::merge_candidates() {
     heap_.clear();
+    pool_.clear();
+    initial_.clear();
+    initial_next_ = 0;
     for (auto& found : found_) {
-        heap_.insert(heap_.end(), found.begin(), found.end());
+        for (const Candidate& c : found) {
+            initial_.push_back(HeapKey{c.r, c.i, c.j, std::uint32_t(pool_.size()), c.kind});
+            pool_.push_back(c);
+        }
         found.clear();
     }
-    // (r, kind, i, j) is a total order, so the pops do not depend on the merge order.
-    std::make_heap(heap_.begin(), heap_.end(), std::greater<Candidate>());
+    // (r, kind, i, j) is a total order, so the result does not depend on the merge order.
+    std::sort(initial_.begin(), initial_.end(),
+              [](const HeapKey& a, const HeapKey& b) { return b > a; });
+}
+
+bool ContactScheduler::pop(HeapKey& next) {
+    const bool from_initial = initial_next_ < initial_.size();
+    if (!from_initial && heap_.empty()) return false;
+    if (from_initial && (heap_.empty() || heap_.front() > initial_[initial_next_])) {
+        next = initial_[initial_next_++];
+        return true;
+    }
+    std::pop_heap(heap_.begin(), heap_.end(), std::greater<HeapKey>());
+    next = heap_.back();
+    heap_.pop_back();
+    return true;
 }
 
 void ContactScheduler::finish_step(ParticleArrays& s) {
@@ -408,6 +520,10 @@ void ContactScheduler::resolve(ParticleArrays& s, double t, double dt, std::vect
     dt_ = dt;
     if (path_of_.size() != n) path_of_.assign(n, -1);
     if (found_.size() < std::size_t(max_threads())) found_.resize(std::size_t(max_threads()));
+    if (scratch_.size() < std::size_t(max_threads())) {
+        scratch_.resize(std::size_t(max_threads()));
+        for (Scratch& sc : scratch_) sc.reach_hi.resize(kChunk), sc.picked.resize(kChunk);
+    }
     paper_done_.clear();
     pieces_.clear();
     if (dense_mode_) {
@@ -445,10 +561,26 @@ void ContactScheduler::resolve(ParticleArrays& s, double t, double dt, std::vect
     const std::uint64_t budget = std::uint64_t(scene_.numerics.max_contacts_per_particle) *
                                  std::uint64_t(std::max<std::size_t>(n, 1));
     std::uint64_t processed = 0;
-    while (!heap_.empty()) {
-        std::pop_heap(heap_.begin(), heap_.end(), std::greater<Candidate>());
-        const Candidate c = heap_.back();
-        heap_.pop_back();
+    HeapKey key;
+    while (pop(key)) {
+        // A contact reads a dozen arrays of each particle at random places: start loading
+        // those of a contact a few ahead (at N = 1e6 the arrays are far out of cache).
+        // Two stages: far ahead the particle's own fields and its sorted place, nearer
+        // the neighbourhood there (whose address needs the place).
+        if (initial_next_ + 2 * kPrefetchAhead < initial_.size()) {
+            const HeapKey& ahead = initial_[initial_next_ + 2 * kPrefetchAhead];
+            prefetch_particle(s, ahead.i);
+            prefetch(&path_of_[ahead.i]);
+            broad_.prefetch_place(ahead.i);
+            if (ahead.j != ahead.i) {
+                prefetch_particle(s, ahead.j);
+                prefetch(&path_of_[ahead.j]);
+            }
+        }
+        if (initial_next_ + kPrefetchAhead < initial_.size())
+            broad_.prefetch_near(initial_[initial_next_ + kPrefetchAhead].i);
+        const Candidate c = pool_[key.slot];
+
         if (c.version_i != version(c.i) || c.version_j != version(c.j)) continue;  // stale
         if (c.kind == 0) {
             apply_bed(s, c, events);

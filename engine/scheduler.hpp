@@ -141,8 +141,35 @@ class ContactScheduler {
     std::vector<std::uint32_t> touched_;  // particles with a record, in creation order
     std::vector<Rk45Piece> pieces_;       // dense timing with rk45: the paths' substeps
     double max_excursion_ = 0.0;
-    std::vector<Candidate> heap_;                // min-heap on (r, kind, i, j)
+    // The candidates of the step, in the order (r, kind, i, j) through small keys: those
+    // found before any contact sorted once (so the next ones are known and their particles
+    // prefetched), those found after a contact in a min-heap; the next contact is the
+    // smaller of the two heads.
+    struct HeapKey {
+        double r;
+        std::uint32_t i, j;
+        std::uint32_t slot;  // index into pool_
+        std::uint8_t kind;
+        bool operator>(const HeapKey& o) const {
+            if (r != o.r) return r > o.r;
+            if (kind != o.kind) return kind > o.kind;
+            if (i != o.i) return i > o.i;
+            return j > o.j;
+        }
+    };
+    std::vector<Candidate> pool_;
+    std::vector<HeapKey> initial_;
+    std::size_t initial_next_ = 0;
+    std::vector<HeapKey> heap_;
+    bool pop(HeapKey& next);  // the next candidate, false when none is left
     std::vector<std::vector<Candidate>> found_;  // per thread, before the merge
+    // Per thread, one chunk of places or particles: the sweep's reach and the places (or
+    // particles) that a branch-free first pass picked out for the scalar work.
+    struct Scratch {
+        std::vector<double> reach_hi;
+        std::vector<std::uint32_t> picked;
+    };
+    std::vector<Scratch> scratch_;
     std::vector<std::uint64_t> paper_done_;      // sorted pair keys collided this step
     ContactCounters counters_;
     double bed_seconds_ = 0, pair_seconds_ = 0;
