@@ -261,8 +261,14 @@ void step_benchmark(benchmark::State& state, const Variant& v, int threads) {
     const Threads scope(threads);
     const ContactCounters c0 = e.contacts().counters();
     const std::uint64_t k0 = sp->step;
-    const std::uint64_t a0 = bench::allocations();
-    for (auto _ : state) e.step(sp->step++, true);
+    // Counted around each step only: the harness allocates a dozen times per benchmark
+    // run between its iterations, which is not the engine's doing.
+    std::uint64_t in_steps = 0;
+    for (auto _ : state) {
+        const std::uint64_t before = bench::allocations();
+        e.step(sp->step++, true);
+        in_steps += bench::allocations() - before;
+    }
     const double steps = double(sp->step - k0);
     const ContactCounters& c1 = e.contacts().counters();
     state.SetItemsProcessed(std::int64_t(state.iterations()) * n);
@@ -273,7 +279,7 @@ void step_benchmark(benchmark::State& state, const Variant& v, int threads) {
     state.counters["collisions_per_step"] =
         double(c1.particle_collisions - c0.particle_collisions) / steps;
     state.counters["bed_impacts_per_step"] = double(c1.bed_impacts - c0.bed_impacts) / steps;
-    state.counters["allocations_per_step"] = double(bench::allocations() - a0) / steps;
+    state.counters["allocations_per_step"] = double(in_steps) / steps;
     state.counters["first_step_ms"] = sp->first_step_s * 1e3;
 }
 

@@ -384,7 +384,8 @@ void ContactScheduler::find_pair_candidates(const ParticleArrays& s) {
                 const std::uint32_t i = order[k], j = order[m];
                 if (keys[m] + shift - keys[k] < d) {
                     const double dx = keys[k] - keys[m] - shift, dy = s.y[i] - s.y[j];
-                    overlap = std::max(overlap, d - std::sqrt(dx * dx + dy * dy));
+                    const double gap2 = dx * dx + dy * dy;  // the root only for an overlap
+                    if (gap2 < d * d) overlap = std::max(overlap, d - std::sqrt(gap2));
                 }
                 // The swept x ranges, on the nearest image, must come within d, and (for
                 // chords) the swept heights too.
@@ -571,6 +572,7 @@ void ContactScheduler::resolve(ParticleArrays& s, double t, double dt, std::vect
             const HeapKey& ahead = initial_[initial_next_ + 2 * kPrefetchAhead];
             prefetch_particle(s, ahead.i);
             prefetch(&path_of_[ahead.i]);
+            prefetch(&pool_[ahead.slot]);
             broad_.prefetch_place(ahead.i);
             if (ahead.j != ahead.i) {
                 prefetch_particle(s, ahead.j);
