@@ -8,6 +8,7 @@
 // `all_pairs` is the test oracle and the benchmark's baseline.
 #pragma once
 #include <algorithm>
+#include <atomic>
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -31,25 +32,47 @@ class BroadPhase {
             keys_.resize(n);
         }
         // Insertion sort on the previous order, ties by index: O(N) when nearly sorted.
-        // A shuffled order (a first step, say) would make it O(N^2): past a budget of
-        // moves, sort from scratch instead. Both give the one order by (x, index).
+        // Each chunk of places is sorted on its own (in parallel), then the seams: the
+        // few elements that belong before a chunk's start. A shuffled order (a first step,
+        // say) would make it O(N^2): past a budget of moves, sort from scratch instead.
+        // Every way gives the one order by (x, index).
         gather_keys(x);
-        std::size_t moves = 0;
-        const std::size_t budget = 16 * n + 64;
-        for (std::size_t k = 1; k < n && moves <= budget; ++k) {
+        const auto before = [&](std::size_t a, std::size_t b) {  // place a sorts before b
+            return keys_[a] < keys_[b] || (keys_[a] == keys_[b] && order_[a] < order_[b]);
+        };
+        // Moves element k back into the sorted places before it; returns the distance.
+        const auto insert = [&](std::size_t k, std::size_t floor) {
             const std::uint32_t id = order_[k];
             const double key = keys_[k];
             std::size_t m = k;
-            while (m > 0 && (keys_[m - 1] > key || (keys_[m - 1] == key && order_[m - 1] > id))) {
+            while (m > floor && (keys_[m - 1] > key || (keys_[m - 1] == key && order_[m - 1] > id))) {
                 order_[m] = order_[m - 1];
                 keys_[m] = keys_[m - 1];
                 --m;
             }
             order_[m] = id;
             keys_[m] = key;
-            moves += k - m;
+            return k - m;
+        };
+        std::atomic<bool> too_far{false};
+        for_chunks(n, [&](std::size_t first, std::size_t last) {
+            std::size_t moves = 0;
+            const std::size_t budget = 16 * (last - first) + 64;
+            for (std::size_t k = first + 1; k < last && moves <= budget; ++k)
+                moves += insert(k, first);
+            if (moves > budget) too_far = true;
+        });
+        if (!too_far) {
+            std::size_t moves = 0;
+            const std::size_t budget = 16 * n + 64;
+            for (std::size_t seam = kChunk; seam < n && moves <= budget; seam += kChunk)
+                // The chunk after the seam is sorted: once one element is in place, so is
+                // the rest of it.
+                for (std::size_t k = seam; k < n && before(k, k - 1) && moves <= budget; ++k)
+                    moves += insert(k, 0);
+            if (moves > budget) too_far = true;
         }
-        if (moves > budget) {
+        if (too_far) {
             std::sort(order_.begin(), order_.end(), [&](std::uint32_t a, std::uint32_t b) {
                 return x[a] < x[b] || (x[a] == x[b] && a < b);
             });
@@ -142,6 +165,7 @@ class BroadPhase {
     }
 
     const std::vector<std::uint32_t>& order() const { return order_; }
+    std::uint32_t place(std::uint32_t i) const { return place_[i]; }  // i's sorted place
     // Prefetch hints for the contact loop: i's place, then the order and keys around it.
     void prefetch_place(std::uint32_t i) const {
         if (i < place_.size()) __builtin_prefetch(&place_[i]);

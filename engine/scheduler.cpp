@@ -63,17 +63,61 @@ ContactScheduler::ContactScheduler(const Scene& scene, const Physics& physics,
     found_.resize(std::size_t(max_threads()));
     scratch_.resize(std::size_t(max_threads()));
     for (Scratch& sc : scratch_) sc.reach_hi.resize(kChunk), sc.picked.resize(kChunk);
+    lanes_.resize(1);
+}
+
+void ContactScheduler::Lane::reserve(std::size_t records, std::size_t contacts) {
+    paths.reserve(records);
+    touched.reserve(records);
+    pool.reserve(4 * contacts);
+    initial.reserve(2 * contacts);
+    heap.reserve(2 * contacts);
+    paper_done.reserve(contacts);
+    found.reserve(64);
+    events.reserve(2 * contacts);
+    event_keys.reserve(2 * contacts);
+    saved.reserve(contacts);
+}
+
+void ContactScheduler::Lane::clear() {
+    paths.clear();
+    touched.clear();
+    pool.clear();
+    initial.clear();
+    heap.clear();
+    initial_next = 0;
+    paper_done.clear();
+    found.clear();
+    events.clear();
+    event_keys.clear();
+    saved.clear();
+    counters = ContactCounters{};
+    processed = 0;
+    conflict = false;
+}
+
+bool ContactScheduler::Lane::pop(HeapKey& next) {
+    const bool from_initial = initial_next < initial.size();
+    if (!from_initial && heap.empty()) return false;
+    if (from_initial && (heap.empty() || heap.front() > initial[initial_next])) {
+        next = initial[initial_next++];
+        return true;
+    }
+    std::pop_heap(heap.begin(), heap.end(), std::greater<HeapKey>());
+    next = heap.back();
+    heap.pop_back();
+    return true;
 }
 
 void ContactScheduler::reserve(std::size_t n) {
     const std::size_t contacts = 256 + n / 8;  // ~50x the table-1 contacts per step
     path_of_.assign(n, -1);
-    paths_.reserve(dense_mode_ ? n + contacts : contacts);
-    touched_.reserve(dense_mode_ ? n + contacts : contacts);
-    heap_.reserve(2 * contacts);
+    // Lane 0 can hold every contact of the step; further lanes (threads) share them.
+    const std::size_t threads = std::size_t(max_threads());
+    lanes_.resize(threads);
+    lanes_[0].reserve(dense_mode_ ? n + contacts : contacts, contacts);
+    for (std::size_t l = 1; l < threads; ++l) lanes_[l].reserve(contacts, contacts);
     initial_.reserve(2 * contacts);
-    pool_.reserve(4 * contacts);
-    paper_done_.reserve(contacts);
     found_.resize(std::size_t(max_threads()));
     for (auto& found : found_) found.reserve(contacts);
     scratch_.resize(std::size_t(max_threads()));
@@ -128,20 +172,23 @@ Segment ContactScheduler::chord(const ParticleArrays& s, std::uint32_t i) const 
                           Vec2(s.u_end[i], s.v_end[i]));
 }
 
-std::size_t ContactScheduler::touch(const ParticleArrays& s, std::uint32_t i) {
-    if (path_of_[i] >= 0) return std::size_t(path_of_[i]);
+ContactScheduler::Path& ContactScheduler::touch(Lane& L, const ParticleArrays& s,
+                                                std::uint32_t i) {
+    if (path_of_[i] >= 0) return L.paths[std::size_t(path_of_[i] & kIndexMask)];
     Path p;
     p.seg = chord(s, i);
     p.lo = std::min(s.x[i], s.x_end[i]);
     p.hi = std::max(s.x[i], s.x_end[i]);
-    path_of_[i] = std::int32_t(paths_.size());
-    paths_.push_back(p);
-    touched_.push_back(i);
-    return paths_.size() - 1;
+    const auto lane = std::int32_t(&L - lanes_.data());
+    path_of_[i] = (lane << kLaneShift) | std::int32_t(L.paths.size());
+    L.paths.push_back(p);
+    L.touched.push_back(i);
+    return L.paths.back();
 }
 
-void ContactScheduler::replace_path(ParticleArrays& s, std::uint32_t i, const Segment& seg) {
-    Path& p = paths_[touch(s, i)];
+void ContactScheduler::replace_path(Lane& L, ParticleArrays& s, std::uint32_t i,
+                                    const Segment& seg) {
+    Path& p = touch(L, s, i);
     p.seg = seg;
     ++p.version;
     const Extent box = extent(seg, seg.r0);
@@ -149,10 +196,18 @@ void ContactScheduler::replace_path(ParticleArrays& s, std::uint32_t i, const Se
     p.hi = std::max(p.hi, box.x_hi);
 }
 
-void ContactScheduler::push(const Candidate& c) {
-    heap_.push_back(HeapKey{c.r, c.i, c.j, std::uint32_t(pool_.size()), c.kind});
-    pool_.push_back(c);
-    std::push_heap(heap_.begin(), heap_.end(), std::greater<HeapKey>());
+void ContactScheduler::save(Lane& L, const ParticleArrays& s, std::uint32_t i) {
+    // Before its first contact of the step a particle has no record (paper and ordered
+    // timing), so that is when its fields are saved.
+    if (path_of_[i] >= 0) return;
+    L.saved.push_back(Saved{i, s.resting[i], s.patch_active[i], s.patch_origin[i],
+                            s.patch_count[i], s.draws[i]});
+}
+
+void ContactScheduler::push(Lane& L, const Candidate& c) {
+    L.heap.push_back(HeapKey{c.r, c.i, c.j, std::uint32_t(L.pool.size()), c.kind});
+    L.pool.push_back(c);
+    std::push_heap(L.heap.begin(), L.heap.end(), std::greater<HeapKey>());
 }
 
 void ContactScheduler::schedule_bed(ParticleArrays& s, std::uint32_t i,
@@ -177,8 +232,9 @@ void ContactScheduler::schedule_bed(ParticleArrays& s, std::uint32_t i,
     out.push_back(Candidate{hit.r, 0, i, i, v, v, hit});
 }
 
-void ContactScheduler::schedule_pair(const ParticleArrays& s, std::uint32_t i, std::uint32_t j,
-                                     std::vector<Candidate>& out) const {
+void ContactScheduler::schedule_pair(const ParticleArrays& s,
+                                     const std::vector<std::uint64_t>& paper_done, std::uint32_t i,
+                                     std::uint32_t j, std::vector<Candidate>& out) const {
     const Segment si = path(s, i);
     const Segment sj = path(s, j);
     const Vec2 shift(periodic_.image_shift(s.x[i], s.x[j]), 0.0);
@@ -186,7 +242,7 @@ void ContactScheduler::schedule_pair(const ParticleArrays& s, std::uint32_t i, s
         // Eq. 5 at the end of the step, and at most one collision per pair per step.
         if ((si.position(1.0) - sj.position(1.0) - shift).squaredNorm() >= physics_.d * physics_.d)
             return;
-        if (std::binary_search(paper_done_.begin(), paper_done_.end(), pair_key(i, j))) return;
+        if (std::binary_search(paper_done.begin(), paper_done.end(), pair_key(i, j))) return;
     }
     const double r = first_touch(si, sj, shift, physics_.d, std::max(si.r0, sj.r0));
     if (r < 0.0) return;
@@ -200,17 +256,23 @@ void ContactScheduler::schedule_pair(const ParticleArrays& s, std::uint32_t i, s
     out.push_back(c);
 }
 
-void ContactScheduler::schedule_particle(ParticleArrays& s, std::uint32_t i) {
-    std::vector<Candidate>& found = found_[0];
+void ContactScheduler::schedule_particle(Lane& L, ParticleArrays& s, std::uint32_t i) {
+    std::vector<Candidate>& found = L.found;
     found.clear();
     schedule_bed(s, i, found);
     if (pairs_on_ && !s.resting[i]) {
-        const double reach = physics_.d + max_excursion_;
+        const double reach = physics_.d + L.max_excursion;
+        const bool alone = active_lanes_ == 1;
         broad_.for_each_near(i, hull_lo(s, i) - reach, hull_hi(s, i) + reach, [&](std::uint32_t j) {
-            if (!s.resting[j]) schedule_pair(s, i, j, found);
+            // Another lane's particle is off limits (it may be changing right now).
+            if (!alone && !in_lane(L, broad_.place(j))) {
+                L.conflict = true;
+                return;
+            }
+            if (!s.resting[j]) schedule_pair(s, L.paper_done, i, j, found);
         });
     }
-    for (const Candidate& c : found) push(c);
+    for (const Candidate& c : found) push(L, c);
     found.clear();
 }
 
@@ -234,46 +296,53 @@ Segment ContactScheduler::restart(const ParticleArrays& s, std::uint32_t i, doub
     return Segment::hermite(r, p, vel, a0, Vec2(x, y), Vec2(u, v), a1, dt_);
 }
 
-void ContactScheduler::apply_bed(ParticleArrays& s, const Candidate& c,
-                                 std::vector<Event>& events) {
+void ContactScheduler::apply_bed(Lane& L, ParticleArrays& s, const Candidate& c,
+                                 const HeapKey& key) {
     const std::uint32_t i = c.i;
+    save(L, s, i);
+    const auto emit = [&](const Event& ev) {
+        L.events.push_back(ev);
+        L.event_keys.push_back(key);
+    };
     const Vec2 v_in = path(s, i).velocity(c.r);
     if (c.bed.separating) {
         // Continue from here at the interpolated velocity, which leaves the grain; held on
         // the bed (bed_rebound.hpp), straight, since the integrated path would run in again.
-        replace_path(s, i,
+        replace_path(L, s, i,
                      c.bed.held ? Segment::straight(c.bed.position, v_in, c.r, dt_)
                                 : restart(s, i, c.r, c.bed.position, v_in));
         return;
     }
     Vec2 v_out = rebound_velocity(v_in, c.bed.virtual_rebound_angle, bed_.e, bed_.f);
     const double t = t0_ + c.r * dt_;
-    ++counters_.bed_impacts;
+    ++L.counters.bed_impacts;
     if (bed_.model == BedModel::sequence) ++s.patch_count[i];  // next angle of the sequence
     Event ev{t, EventKind::bed_impact, std::int32_t(i), -1, c.bed.position.x(), c.bed.position.y()};
     ev.alpha = c.bed.virtual_rebound_angle;
     ev.u_out = v_out.x();
     ev.v_out = v_out.y();
-    events.push_back(ev);
+    emit(ev);
     if (bed_.stopping && saltation_stops(v_out, bed_.stop_speed)) {
-        ++counters_.stops;
-        events.push_back(
-            Event{t, EventKind::stop, std::int32_t(i), -1, c.bed.position.x(), c.bed.position.y()});
+        ++L.counters.stops;
+        emit(Event{t, EventKind::stop, std::int32_t(i), -1, c.bed.position.x(),
+                   c.bed.position.y()});
         s.resting[i] = 1;
-        replace_path(s, i, Segment::straight(c.bed.position, Vec2::Zero(), c.r, dt_));
+        replace_path(L, s, i, Segment::straight(c.bed.position, Vec2::Zero(), c.r, dt_));
     } else {
-        if (++paths_[touch(s, i)].bed_contacts > kMaxBedContactsPerStep) {
+        if (++touch(L, s, i).bed_contacts > kMaxBedContactsPerStep) {
             // Endless tiny bounces in a hollow (possible only without `stopping`): come to rest.
-            ++counters_.pinned;
+            ++L.counters.pinned;
             v_out = Vec2::Zero();
         }
-        replace_path(s, i, restart(s, i, c.r, c.bed.position, v_out));
+        replace_path(L, s, i, restart(s, i, c.r, c.bed.position, v_out));
     }
 }
 
-void ContactScheduler::apply_pair(ParticleArrays& s, const Candidate& c,
-                                  std::vector<Event>& events) {
+void ContactScheduler::apply_pair(Lane& L, ParticleArrays& s, const Candidate& c,
+                                  const HeapKey& key) {
     const std::uint32_t i = c.i, j = c.j;
+    save(L, s, i);
+    save(L, s, j);
     const Segment si = path(s, i);
     const Segment sj = path(s, j);
     const double shift = periodic_.image_shift(s.x[i], s.x[j]);
@@ -285,8 +354,8 @@ void ContactScheduler::apply_pair(ParticleArrays& s, const Candidate& c,
         // The chords touch while the velocities already separate: no collision, but both
         // continue straight from here so the chords do not run into each other.
         if (paper_mode_) return;
-        replace_path(s, i, restart(s, i, c.r, pi, vi));
-        replace_path(s, j, restart(s, j, c.r, pj, vj));
+        replace_path(L, s, i, restart(s, i, c.r, pi, vi));
+        replace_path(L, s, j, restart(s, j, c.r, pj, vj));
         return;
     }
     const PairResponse out = collide(pair_, vi, vj, normal);
@@ -303,22 +372,24 @@ void ContactScheduler::apply_pair(ParticleArrays& s, const Candidate& c,
     // Momentum passed upward: the change of the upper particle's vertical momentum.
     ev.momentum_up = pi.y() >= pj.y() ? m * (out.v1.y() - vi.y()) : m * (out.v2.y() - vj.y());
     ev.elastic_fallback = out.elastic_fallback;
-    events.push_back(ev);
+    L.events.push_back(ev);
+    L.event_keys.push_back(key);
 
-    ++counters_.particle_collisions;
-    if (out.elastic_fallback) ++counters_.elastic_fallbacks;
-    counters_.max_momentum_error = std::max(counters_.max_momentum_error, ev.momentum_error);
+    ++L.counters.particle_collisions;
+    if (out.elastic_fallback) ++L.counters.elastic_fallbacks;
+    L.counters.max_momentum_error = std::max(L.counters.max_momentum_error, ev.momentum_error);
     if (ke_before > 0 && ev.energy_change > 1e-12 * ke_before) {
-        ++counters_.energy_gains;
-        counters_.max_relative_energy_gain =
-            std::max(counters_.max_relative_energy_gain, ev.energy_change / ke_before);
+        ++L.counters.energy_gains;
+        L.counters.max_relative_energy_gain =
+            std::max(L.counters.max_relative_energy_gain, ev.energy_change / ke_before);
     }
     if (paper_mode_) {
-        const auto key = pair_key(i, j);
-        paper_done_.insert(std::lower_bound(paper_done_.begin(), paper_done_.end(), key), key);
+        const auto pair = pair_key(i, j);
+        L.paper_done.insert(std::lower_bound(L.paper_done.begin(), L.paper_done.end(), pair),
+                            pair);
     }
-    replace_path(s, i, restart(s, i, c.r, pi, out.v1));
-    replace_path(s, j, restart(s, j, c.r, pj, out.v2));
+    replace_path(L, s, i, restart(s, i, c.r, pi, out.v1));
+    replace_path(L, s, j, restart(s, j, c.r, pj, out.v2));
 }
 
 void ContactScheduler::prepare(ParticleArrays& s) {
@@ -373,6 +444,7 @@ void ContactScheduler::find_pair_candidates(const ParticleArrays& s) {
     const std::uint32_t* order = broad_.order().data();
     const double* keys = broad_.keys().data();
     constexpr double inf = std::numeric_limits<double>::infinity();
+    const std::vector<std::uint64_t> no_pairs_done;  // no collision yet this step
     // The residual overlap left by the previous step (a check, spec 3) is measured on
     // the same sweep, at the start positions.
     counters_.max_overlap =
@@ -394,7 +466,7 @@ void ContactScheduler::find_pair_candidates(const ParticleArrays& s) {
                     (std::min(s.y[j], s.y_end[j]) > std::max(s.y[i], s.y_end[i]) + d ||
                      std::min(s.y[i], s.y_end[i]) > std::max(s.y[j], s.y_end[j]) + d))
                     return;
-                schedule_pair(s, i, j, found);
+                schedule_pair(s, no_pairs_done, i, j, found);
             };
             if (!dense_mode_) {
                 // No particle has a record yet: every path is its chord, and x_start is
@@ -458,34 +530,180 @@ void ContactScheduler::find_pair_candidates(const ParticleArrays& s) {
         });
 }
 
-void ContactScheduler::merge_candidates() {
-    heap_.clear();
-    pool_.clear();
-    initial_.clear();
-    initial_next_ = 0;
-    for (auto& found : found_) {
-        for (const Candidate& c : found) {
-            initial_.push_back(HeapKey{c.r, c.i, c.j, std::uint32_t(pool_.size()), c.kind});
-            pool_.push_back(c);
-        }
-        found.clear();
+void ContactScheduler::distribute_candidates() {
+    for (std::size_t l = 0; l < active_lanes_; ++l) {
+        Lane& L = lanes_[l];
+        L.pool.clear();
+        L.initial.clear();
+        L.heap.clear();
+        L.initial_next = 0;
     }
+    const auto lane_of = [&](std::uint32_t i) -> Lane& {
+        if (active_lanes_ == 1) return lanes_[0];
+        const std::uint32_t place = broad_.place(i);
+        for (std::size_t l = 0; l + 1 < active_lanes_; ++l)
+            if (in_lane(lanes_[l], place)) return lanes_[l];
+        return lanes_[active_lanes_ - 1];
+    };
+    for (const Candidate& c : initial_) {
+        Lane& L = lane_of(c.i);
+        if (c.j != c.i && active_lanes_ > 1 && !in_lane(L, broad_.place(c.j))) L.conflict = true;
+        L.initial.push_back(HeapKey{c.r, c.i, c.j, std::uint32_t(L.pool.size()), c.kind});
+        L.pool.push_back(c);
+    }
+}
+
+void ContactScheduler::Lane::sort_initial() {
     // (r, kind, i, j) is a total order, so the result does not depend on the merge order.
-    std::sort(initial_.begin(), initial_.end(),
+    std::sort(initial.begin(), initial.end(),
               [](const HeapKey& a, const HeapKey& b) { return b > a; });
 }
 
-bool ContactScheduler::pop(HeapKey& next) {
-    const bool from_initial = initial_next_ < initial_.size();
-    if (!from_initial && heap_.empty()) return false;
-    if (from_initial && (heap_.empty() || heap_.front() > initial_[initial_next_])) {
-        next = initial_[initial_next_++];
-        return true;
+bool ContactScheduler::gap_before(const ParticleArrays& s, std::size_t place, double reach) const {
+    // No particle before `place` (in the sweep's direction, images included) reaches it:
+    // the test of the sweep's first pass, for every place within one window before it.
+    const std::size_t n = broad_.size();
+    const std::uint32_t* order = broad_.order().data();
+    const double* keys = broad_.keys().data();
+    const double len = periodic_.enabled ? periodic_.length : 0.0;
+    const double window = reach + max_excursion_;
+    double shift = 0.0;
+    std::size_t k = place;
+    for (std::size_t visited = 0; visited + 1 < n; ++visited) {
+        if (k == 0) {
+            if (!periodic_.enabled) return true;
+            k = n, shift = len;
+        }
+        --k;
+        if (keys[k] - shift < keys[place] - window) return true;
+        const std::uint32_t i = order[k];
+        if (s.resting[i]) continue;
+        if (std::max(keys[k], s.x_end[i]) - shift + reach >= keys[place]) return false;
     }
-    std::pop_heap(heap_.begin(), heap_.end(), std::greater<HeapKey>());
-    next = heap_.back();
-    heap_.pop_back();
+    return false;
+}
+
+bool ContactScheduler::split_lanes(const ParticleArrays& s, std::size_t count) {
+    const std::size_t n = broad_.size();
+    const double reach = physics_.d + max_excursion_;
+    if (broad_.sweeps_all(2.0 * (reach + max_excursion_) * double(count))) return false;
+    // Cuts near equal shares of the sorted order, each moved forward to the first gap.
+    std::size_t cuts[64];
+    for (std::size_t l = 0; l < count; ++l) {
+        std::size_t place = l * n / count, tries = 0;
+        while (!gap_before(s, place, reach)) {
+            if (++tries > n / (4 * count)) return false;  // no gap in a quarter share
+            place = (place + 1) % n;
+        }
+        cuts[l] = place;
+        if (l > 0 && cuts[l] <= cuts[l - 1]) return false;
+    }
+    for (std::size_t l = 0; l < count; ++l) {
+        lanes_[l].first_place = std::uint32_t(cuts[l]);
+        lanes_[l].last_place = std::uint32_t(cuts[(l + 1) % count]);
+    }
     return true;
+}
+
+bool ContactScheduler::lanes_stayed_apart(const ParticleArrays& s) const {
+    // Across every cut, the paths swept this step on either side stay d apart: then no
+    // contact joined two lanes, and one lane would have found exactly the same contacts.
+    const std::size_t n = broad_.size();
+    const std::uint32_t* order = broad_.order().data();
+    const double* keys = broad_.keys().data();
+    const double len = periodic_.enabled ? periodic_.length : 0.0;
+    double excursion = max_excursion_;
+    for (std::size_t l = 0; l < active_lanes_; ++l)
+        excursion = std::max(excursion, lanes_[l].max_excursion);
+    const double d = physics_.d;
+    for (std::size_t l = 0; l < active_lanes_; ++l) {
+        const std::size_t cut = lanes_[l].first_place;
+        // The highest reach of the paths before the cut, the lowest after it.
+        double before = -std::numeric_limits<double>::infinity();
+        double after = std::numeric_limits<double>::infinity();
+        double shift = 0.0;
+        for (std::size_t k = cut, visited = 0; visited + 1 < n; ++visited) {
+            if (k == 0) {
+                if (!periodic_.enabled) break;
+                k = n, shift = len;
+            }
+            --k;
+            if (keys[k] - shift < keys[cut] - 2.0 * excursion - d) break;
+            before = std::max(before, hull_hi(s, order[k]) - shift);
+        }
+        shift = 0.0;
+        for (std::size_t k = cut, visited = 0; visited + 1 < n; ++visited, ++k) {
+            if (k == n) {
+                if (!periodic_.enabled) break;
+                k = 0, shift = len;
+            }
+            if (keys[k] + shift > keys[cut] + 2.0 * excursion + d) break;
+            after = std::min(after, hull_lo(s, order[k]) + shift);
+        }
+        if (!(before + d < after)) return false;
+    }
+    return true;
+}
+
+void ContactScheduler::undo_lanes(ParticleArrays& s) {
+    for (std::size_t l = 0; l < active_lanes_; ++l) {
+        Lane& L = lanes_[l];
+        for (const Saved& v : L.saved) {
+            s.resting[v.i] = v.resting;
+            s.patch_active[v.i] = v.patch_active;
+            s.patch_origin[v.i] = v.patch_origin;
+            s.patch_count[v.i] = v.patch_count;
+            s.draws[v.i] = v.draws;
+        }
+        for (std::uint32_t i : L.touched) path_of_[i] = -1;
+        L.clear();
+    }
+}
+
+void ContactScheduler::run_lane(Lane& L, ParticleArrays& s) {
+    const std::uint64_t budget = std::uint64_t(scene_.numerics.max_contacts_per_particle) *
+                                 std::uint64_t(std::max<std::size_t>(s.size(), 1));
+    HeapKey key;
+    while (L.pop(key)) {
+        // A contact reads a dozen arrays of each particle at random places: start loading
+        // those of a contact a few ahead (at N = 1e6 the arrays are far out of cache).
+        // Two stages: far ahead the particle's own fields and its sorted place, nearer
+        // the neighbourhood there (whose address needs the place).
+        if (L.initial_next + 2 * kPrefetchAhead < L.initial.size()) {
+            const HeapKey& ahead = L.initial[L.initial_next + 2 * kPrefetchAhead];
+            prefetch_particle(s, ahead.i);
+            prefetch(&path_of_[ahead.i]);
+            prefetch(&L.pool[ahead.slot]);
+            broad_.prefetch_place(ahead.i);
+            if (ahead.j != ahead.i) {
+                prefetch_particle(s, ahead.j);
+                prefetch(&path_of_[ahead.j]);
+            }
+        }
+        if (L.initial_next + kPrefetchAhead < L.initial.size())
+            broad_.prefetch_near(L.initial[L.initial_next + kPrefetchAhead].i);
+        const Candidate c = L.pool[key.slot];
+
+        if (c.version_i != version(c.i) || c.version_j != version(c.j)) continue;  // stale
+        if (c.kind == 0) {
+            apply_bed(L, s, c, key);
+        } else {
+            if (s.resting[c.i] || s.resting[c.j]) continue;
+            apply_pair(L, s, c, key);
+        }
+        if (++L.processed > budget)
+            throw std::runtime_error(fmt::format(
+                "more than {} contacts in the step at t = {:.6g} s ({} per particle); reduce "
+                "numerics.dt or raise numerics.max_contacts_per_particle",
+                budget, t0_, scene_.numerics.max_contacts_per_particle));
+        // Excursions only grow within a step, so earlier queries stay valid.
+        for (std::uint32_t k : {c.i, c.j})
+            L.max_excursion =
+                std::max({L.max_excursion, s.x[k] - hull_lo(s, k), hull_hi(s, k) - s.x[k]});
+        schedule_particle(L, s, c.i);
+        if (c.j != c.i) schedule_particle(L, s, c.j);
+        if (L.conflict) return;  // the step runs again as one lane
+    }
 }
 
 void ContactScheduler::finish_step(ParticleArrays& s) {
@@ -494,17 +712,20 @@ void ContactScheduler::finish_step(ParticleArrays& s) {
     std::swap(s.y, s.y_end);
     std::swap(s.u, s.u_end);
     std::swap(s.v, s.v_end);
-    for (std::uint32_t i : touched_) {
-        const Segment& sg = paths_[std::size_t(path_of_[i])].seg;
-        const Vec2 p = sg.position(1.0), vel = sg.velocity(1.0);
-        s.x[i] = p.x();
-        s.y[i] = p.y();
-        s.u[i] = s.resting[i] ? 0.0 : vel.x();
-        s.v[i] = s.resting[i] ? 0.0 : vel.y();
-        path_of_[i] = -1;
+    for (std::size_t l = 0; l < active_lanes_; ++l) {
+        Lane& L = lanes_[l];
+        for (std::uint32_t i : L.touched) {
+            const Segment& sg = L.paths[std::size_t(path_of_[i] & kIndexMask)].seg;
+            const Vec2 p = sg.position(1.0), vel = sg.velocity(1.0);
+            s.x[i] = p.x();
+            s.y[i] = p.y();
+            s.u[i] = s.resting[i] ? 0.0 : vel.x();
+            s.v[i] = s.resting[i] ? 0.0 : vel.y();
+            path_of_[i] = -1;
+        }
+        L.touched.clear();
+        L.paths.clear();
     }
-    touched_.clear();
-    paths_.clear();
     // A particle above the contact level has left its patch of bed (spec 1.3).
     const double level = bed_.contact_level;
     for_chunks(s.size(), [&](std::size_t first, std::size_t last) {
@@ -514,18 +735,35 @@ void ContactScheduler::finish_step(ParticleArrays& s) {
     });
 }
 
+namespace {
+void add_counters(ContactCounters& into, const ContactCounters& d) {
+    into.bed_impacts += d.bed_impacts;
+    into.particle_collisions += d.particle_collisions;
+    into.stops += d.stops;
+    into.elastic_fallbacks += d.elastic_fallbacks;
+    into.pinned += d.pinned;
+    into.energy_gains += d.energy_gains;
+    into.max_momentum_error = std::max(into.max_momentum_error, d.max_momentum_error);
+    into.max_relative_energy_gain =
+        std::max(into.max_relative_energy_gain, d.max_relative_energy_gain);
+}
+}  // namespace
+
 void ContactScheduler::resolve(ParticleArrays& s, double t, double dt, std::vector<Event>& events) {
     const std::size_t n = s.size();
     auto t_start = Clock::now();
     t0_ = t;
     dt_ = dt;
     if (path_of_.size() != n) path_of_.assign(n, -1);
-    if (found_.size() < std::size_t(max_threads())) found_.resize(std::size_t(max_threads()));
-    if (scratch_.size() < std::size_t(max_threads())) {
-        scratch_.resize(std::size_t(max_threads()));
+    const auto threads = std::size_t(max_threads());
+    if (found_.size() < threads) found_.resize(threads);
+    if (scratch_.size() < threads) {
+        scratch_.resize(threads);
         for (Scratch& sc : scratch_) sc.reach_hi.resize(kChunk), sc.picked.resize(kChunk);
     }
-    paper_done_.clear();
+    if (lanes_.size() < threads) lanes_.resize(threads);
+    active_lanes_ = 1;
+    for (Lane& L : lanes_) L.clear();
     pieces_.clear();
     if (dense_mode_) {
         // The integrated path through both ends: the dense timing of spec 1.4.
@@ -536,7 +774,7 @@ void ContactScheduler::resolve(ParticleArrays& s, double t, double dt, std::vect
             if (dynamics_->dense_path) {
                 // rk45: the step integrated again, keeping its continuous extension.
                 const Segment seg = restart(s, i, 0.0, p0, v0);
-                Path& p = paths_[touch(s, i)];
+                Path& p = touch(lanes_[0], s, i);
                 p.seg = seg;
                 const Extent box = extent(p.seg, 0.0);
                 p.lo = box.x_lo;
@@ -546,7 +784,7 @@ void ContactScheduler::resolve(ParticleArrays& s, double t, double dt, std::vect
             Vec2 a0, a1;
             dynamics_->acceleration(physics_, s, i, p0.y(), v0.x(), v0.y(), a0.x(), a0.y());
             dynamics_->acceleration(physics_, s, i, p1.y(), v1.x(), v1.y(), a1.x(), a1.y());
-            Path& p = paths_[touch(s, i)];
+            Path& p = touch(lanes_[0], s, i);
             p.seg = Segment::hermite(0.0, p0, v0, a0, p1, v1, a1, dt);
             const Extent box = extent(p.seg, 0.0);
             p.lo = box.x_lo;
@@ -557,50 +795,71 @@ void ContactScheduler::resolve(ParticleArrays& s, double t, double dt, std::vect
     bed_seconds_ += seconds_since(t_start);
     t_start = Clock::now();
     find_pair_candidates(s);
-    merge_candidates();
 
-    const std::uint64_t budget = std::uint64_t(scene_.numerics.max_contacts_per_particle) *
-                                 std::uint64_t(std::max<std::size_t>(n, 1));
-    std::uint64_t processed = 0;
-    HeapKey key;
-    while (pop(key)) {
-        // A contact reads a dozen arrays of each particle at random places: start loading
-        // those of a contact a few ahead (at N = 1e6 the arrays are far out of cache).
-        // Two stages: far ahead the particle's own fields and its sorted place, nearer
-        // the neighbourhood there (whose address needs the place).
-        if (initial_next_ + 2 * kPrefetchAhead < initial_.size()) {
-            const HeapKey& ahead = initial_[initial_next_ + 2 * kPrefetchAhead];
-            prefetch_particle(s, ahead.i);
-            prefetch(&path_of_[ahead.i]);
-            prefetch(&pool_[ahead.slot]);
-            broad_.prefetch_place(ahead.i);
-            if (ahead.j != ahead.i) {
-                prefetch_particle(s, ahead.j);
-                prefetch(&path_of_[ahead.j]);
+    // Lanes: with threads, a large system, chord paths (paper and ordered timing; dense
+    // paths are all records of lane 0) and a broad phase to cut along.
+    const bool lanes = threads > 1 && n >= kParallelMin && !dense_mode_ && pairs_on_ &&
+                       threads <= 32 && split_lanes(s, threads);
+    active_lanes_ = lanes ? threads : 1;
+    initial_.clear();
+    for (auto& found : found_) {
+        initial_.insert(initial_.end(), found.begin(), found.end());
+        found.clear();
+    }
+    distribute_candidates();
+    for (std::size_t l = 0; l < active_lanes_; ++l) lanes_[l].max_excursion = max_excursion_;
+    bool fallback = false;
+    if (lanes) {
+        ++lane_steps_;
+        std::exception_ptr error;
+        bool conflict = false;
+#pragma omp parallel for schedule(static, 1) num_threads(int(active_lanes_)) reduction(|| : conflict)
+        for (std::ptrdiff_t l = 0; l < std::ptrdiff_t(active_lanes_); ++l) {
+            Lane& L = lanes_[std::size_t(l)];
+            try {
+                L.sort_initial();
+                if (!L.conflict) run_lane(L, s);
+            } catch (...) {
+#pragma omp critical(bedload_lane_error)
+                if (!error) error = std::current_exception();
+                L.conflict = true;
             }
+            conflict = conflict || L.conflict;
         }
-        if (initial_next_ + kPrefetchAhead < initial_.size())
-            broad_.prefetch_near(initial_[initial_next_ + kPrefetchAhead].i);
-        const Candidate c = pool_[key.slot];
+        if (error) std::rethrow_exception(error);
+        fallback = conflict || force_lane_fallback_ || !lanes_stayed_apart(s);
+        if (fallback) {
+            ++lane_fallbacks_;
+            undo_lanes(s);
+            active_lanes_ = 1;
+            distribute_candidates();
+            lanes_[0].max_excursion = max_excursion_;
+        }
+    }
+    if (!lanes || fallback) {
+        lanes_[0].sort_initial();
+        run_lane(lanes_[0], s);
+    }
 
-        if (c.version_i != version(c.i) || c.version_j != version(c.j)) continue;  // stale
-        if (c.kind == 0) {
-            apply_bed(s, c, events);
-        } else {
-            if (s.resting[c.i] || s.resting[c.j]) continue;
-            apply_pair(s, c, events);
+    // The lanes' events in the one order of (r, kind, i, j), as one lane gives them.
+    std::uint64_t processed = 0;
+    std::size_t heads[64] = {};
+    for (;;) {
+        std::size_t best = active_lanes_;
+        for (std::size_t l = 0; l < active_lanes_; ++l) {
+            const Lane& L = lanes_[l];
+            if (heads[l] == L.events.size()) continue;
+            if (best == active_lanes_ ||
+                lanes_[best].event_keys[heads[best]] > L.event_keys[heads[l]])
+                best = l;
         }
-        if (++processed > budget)
-            throw std::runtime_error(fmt::format(
-                "more than {} contacts in the step at t = {:.6g} s ({} per particle); reduce "
-                "numerics.dt or raise numerics.max_contacts_per_particle",
-                budget, t, scene_.numerics.max_contacts_per_particle));
-        // Excursions only grow within a step, so earlier queries stay valid.
-        for (std::uint32_t k : {c.i, c.j})
-            max_excursion_ =
-                std::max({max_excursion_, s.x[k] - hull_lo(s, k), hull_hi(s, k) - s.x[k]});
-        schedule_particle(s, c.i);
-        if (c.j != c.i) schedule_particle(s, c.j);
+        if (best == active_lanes_) break;
+        events.push_back(lanes_[best].events[heads[best]++]);
+    }
+    for (std::size_t l = 0; l < active_lanes_; ++l) {
+        add_counters(counters_, lanes_[l].counters);
+        processed += lanes_[l].processed;
+        max_excursion_ = std::max(max_excursion_, lanes_[l].max_excursion);
     }
     counters_.max_events_in_step = std::max(counters_.max_events_in_step, processed);
     (pairs_on_ ? pair_seconds_ : bed_seconds_) += seconds_since(t_start);

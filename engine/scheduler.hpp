@@ -56,6 +56,12 @@ class ContactScheduler {
     double bed_seconds() const { return bed_seconds_; }
     double pair_seconds() const { return pair_seconds_; }
     ContactCounters& counters() { return counters_; }
+    // Steps whose contacts ran in several lanes at once, and those of them undone and run
+    // again as one lane because a lane met another's particle (a diagnostic).
+    std::uint64_t lane_steps() const { return lane_steps_; }
+    std::uint64_t lane_fallbacks() const { return lane_fallbacks_; }
+    // Tests: make every multi-lane step fall back, to check that the undo is exact.
+    void force_lane_fallback(bool on) { force_lane_fallback_ = on; }
 
   private:
     struct Candidate {
@@ -81,43 +87,116 @@ class ContactScheduler {
         std::uint32_t bed_contacts = 0;
     };
 
+    // The order (r, kind, i, j) of candidates, as a small key into a lane's pool.
+    struct HeapKey {
+        double r;
+        std::uint32_t i, j;
+        std::uint32_t slot;  // index into the lane's pool
+        std::uint8_t kind;
+        bool operator>(const HeapKey& o) const {
+            if (r != o.r) return r > o.r;
+            if (kind != o.kind) return kind > o.kind;
+            if (i != o.i) return i > o.i;
+            return j > o.j;
+        }
+    };
+    // What particle i was before the contacts of this step changed it (a lane's undo).
+    struct Saved {
+        std::uint32_t i;
+        std::uint8_t resting, patch_active;
+        double patch_origin;
+        std::uint64_t patch_count, draws;
+    };
+    // The contacts of one stretch of the sorted x order, processed in time order. With
+    // several threads the domain is cut into lanes at gaps no contact can cross this step,
+    // and the lanes run at once; a lane that meets a particle of another lane flags a
+    // conflict, and the step's contacts are then undone and processed again as one lane.
+    // Without a conflict the lanes' contacts are those of one lane over the whole domain,
+    // and their events are merged back into that one order: the result is bitwise the same
+    // on any thread count.
+    struct Lane {
+        std::vector<Path> paths;
+        std::vector<std::uint32_t> touched;  // particles with a record, in creation order
+        // Candidates: those found before any contact sorted once (so the next ones are
+        // known and their particles prefetched), those found after a contact in a
+        // min-heap; the next contact is the smaller of the two heads.
+        std::vector<Candidate> pool;
+        std::vector<HeapKey> initial, heap;
+        std::size_t initial_next = 0;
+        std::vector<std::uint64_t> paper_done;  // sorted pair keys collided this step
+        std::vector<Candidate> found;           // scratch of schedule_particle
+        std::vector<Event> events;
+        std::vector<HeapKey> event_keys;  // the candidate each event came from
+        std::vector<Saved> saved;
+        ContactCounters counters;  // this step's, added to the scheduler's at the end
+        double max_excursion = 0.0;
+        std::uint64_t processed = 0;
+        std::uint32_t first_place = 0, last_place = 0;  // sorted places [first, last), circular
+        bool conflict = false;
+
+        void reserve(std::size_t records, std::size_t contacts);
+        void clear();
+        void sort_initial();
+        bool pop(HeapKey& next);  // the next candidate, false when none is left
+    };
+    // A record's code in path_of_: its lane above kLaneShift, its index in the lane below.
+    static constexpr int kLaneShift = 26;
+    static constexpr std::int32_t kIndexMask = (std::int32_t(1) << kLaneShift) - 1;
+    const Path& record(std::int32_t code) const {
+        return lanes_[std::size_t(code >> kLaneShift)].paths[std::size_t(code & kIndexMask)];
+    }
+
     Segment chord(const ParticleArrays& s, std::uint32_t i) const;
     Segment path(const ParticleArrays& s, std::uint32_t i) const {
         const std::int32_t p = path_of_[i];
-        return p < 0 ? chord(s, i) : paths_[std::size_t(p)].seg;
+        return p < 0 ? chord(s, i) : record(p).seg;
     }
     std::uint32_t version(std::uint32_t i) const {
         const std::int32_t p = path_of_[i];
-        return p < 0 ? 0u : paths_[std::size_t(p)].version;
+        return p < 0 ? 0u : record(p).version;
     }
     double hull_lo(const ParticleArrays& s, std::uint32_t i) const {
         const std::int32_t p = path_of_[i];
-        return p < 0 ? std::min(s.x[i], s.x_end[i]) : paths_[std::size_t(p)].lo;
+        return p < 0 ? std::min(s.x[i], s.x_end[i]) : record(p).lo;
     }
     double hull_hi(const ParticleArrays& s, std::uint32_t i) const {
         const std::int32_t p = path_of_[i];
-        return p < 0 ? std::max(s.x[i], s.x_end[i]) : paths_[std::size_t(p)].hi;
+        return p < 0 ? std::max(s.x[i], s.x_end[i]) : record(p).hi;
     }
-    // The record of particle i, created from its chord on first use.
-    std::size_t touch(const ParticleArrays& s, std::uint32_t i);
+    // The record of particle i in lane L, created from its chord on first use.
+    Path& touch(Lane& L, const ParticleArrays& s, std::uint32_t i);
     // Replaces particle i's path from fraction r on; grows its hull and bumps its version.
-    void replace_path(ParticleArrays& s, std::uint32_t i, const Segment& seg);
+    void replace_path(Lane& L, ParticleArrays& s, std::uint32_t i, const Segment& seg);
+    void save(Lane& L, const ParticleArrays& s, std::uint32_t i);
 
-    void schedule_particle(ParticleArrays& s, std::uint32_t i);
+    void schedule_particle(Lane& L, ParticleArrays& s, std::uint32_t i);
     void schedule_bed(ParticleArrays& s, std::uint32_t i, std::vector<Candidate>& out);
-    void schedule_pair(const ParticleArrays& s, std::uint32_t i, std::uint32_t j,
-                       std::vector<Candidate>& out) const;
-    void push(const Candidate& c);
+    void schedule_pair(const ParticleArrays& s, const std::vector<std::uint64_t>& paper_done,
+                       std::uint32_t i, std::uint32_t j, std::vector<Candidate>& out) const;
+    void push(Lane& L, const Candidate& c);
     // The path after a contact at fraction r: straight, or integrated in dense timing.
     Segment restart(const ParticleArrays& s, std::uint32_t i, double r, const Vec2& p,
                     const Vec2& vel);
-    void apply_bed(ParticleArrays& s, const Candidate& c, std::vector<Event>& events);
-    void apply_pair(ParticleArrays& s, const Candidate& c, std::vector<Event>& events);
-    // Candidates found in parallel, merged into the heap (whose order is total, so the
-    // result does not depend on the thread split).
+    void apply_bed(Lane& L, ParticleArrays& s, const Candidate& c, const HeapKey& key);
+    void apply_pair(Lane& L, ParticleArrays& s, const Candidate& c, const HeapKey& key);
+    // The contacts of lane L in time order.
+    void run_lane(Lane& L, ParticleArrays& s);
+    bool in_lane(const Lane& L, std::uint32_t place) const {
+        return L.first_place <= L.last_place ? place >= L.first_place && place < L.last_place
+                                             : place >= L.first_place || place < L.last_place;
+    }
+    // Cuts the sorted order into `count` lanes at gaps that no pair spans; false if it
+    // cannot find such gaps.
+    bool split_lanes(const ParticleArrays& s, std::size_t count);
+    bool gap_before(const ParticleArrays& s, std::size_t place, double reach) const;
+    // Whether the lanes' final paths stay more than d apart across every cut.
+    bool lanes_stayed_apart(const ParticleArrays& s) const;
+    void undo_lanes(ParticleArrays& s);
+    void distribute_candidates();  // initial_ into the active lanes (sorted by each lane)
+    // Candidates before any contact, found in parallel: the bed candidates (in index
+    // order) and the pair candidates (one sweep over the sorted order).
     void prepare(ParticleArrays& s);
     void find_pair_candidates(const ParticleArrays& s);
-    void merge_candidates();
     void finish_step(ParticleArrays& s);
     Stream stream(ParticleArrays& s, std::uint32_t i) {
         return Stream{seed_, domain_, s.id[i], &s.draws[i]};
@@ -136,32 +215,12 @@ class ContactScheduler {
     double t0_ = 0, dt_ = 0;
 
     // Per-step working arrays; their capacity is kept, so a step allocates nothing.
-    std::vector<std::int32_t> path_of_;  // index into paths_, or -1: the chord
-    std::vector<Path> paths_;
-    std::vector<std::uint32_t> touched_;  // particles with a record, in creation order
-    std::vector<Rk45Piece> pieces_;       // dense timing with rk45: the paths' substeps
+    std::vector<std::int32_t> path_of_;  // the record's code (record()), or -1: the chord
+    std::vector<Lane> lanes_;            // lanes_[0] alone when contacts run serially
+    std::size_t active_lanes_ = 1;
+    std::vector<Candidate> initial_;     // the candidates found before any contact
+    std::vector<Rk45Piece> pieces_;      // dense timing with rk45: the paths' substeps
     double max_excursion_ = 0.0;
-    // The candidates of the step, in the order (r, kind, i, j) through small keys: those
-    // found before any contact sorted once (so the next ones are known and their particles
-    // prefetched), those found after a contact in a min-heap; the next contact is the
-    // smaller of the two heads.
-    struct HeapKey {
-        double r;
-        std::uint32_t i, j;
-        std::uint32_t slot;  // index into pool_
-        std::uint8_t kind;
-        bool operator>(const HeapKey& o) const {
-            if (r != o.r) return r > o.r;
-            if (kind != o.kind) return kind > o.kind;
-            if (i != o.i) return i > o.i;
-            return j > o.j;
-        }
-    };
-    std::vector<Candidate> pool_;
-    std::vector<HeapKey> initial_;
-    std::size_t initial_next_ = 0;
-    std::vector<HeapKey> heap_;
-    bool pop(HeapKey& next);  // the next candidate, false when none is left
     std::vector<std::vector<Candidate>> found_;  // per thread, before the merge
     // Per thread, one chunk of places or particles: the sweep's reach and the places (or
     // particles) that a branch-free first pass picked out for the scalar work.
@@ -170,7 +229,8 @@ class ContactScheduler {
         std::vector<std::uint32_t> picked;
     };
     std::vector<Scratch> scratch_;
-    std::vector<std::uint64_t> paper_done_;      // sorted pair keys collided this step
+    std::uint64_t lane_steps_ = 0, lane_fallbacks_ = 0;
+    bool force_lane_fallback_ = false;
     ContactCounters counters_;
     double bed_seconds_ = 0, pair_seconds_ = 0;
 };

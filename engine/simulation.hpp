@@ -42,6 +42,7 @@ class Engine {
     const ParticleArrays& state() const { return state_; }
     Statistics& statistics() { return stats_; }
     const ContactScheduler& contacts() const { return scheduler_; }
+    ContactScheduler& scheduler() { return scheduler_; }
     const PeriodicX& periodic() const { return periodic_; }
     const Physics& physics() const { return physics_; }
     const Dynamics& dynamics() const { return dynamics_; }

@@ -1,10 +1,13 @@
 // Results do not depend on the OpenMP thread count (issue "performance at scale": on 2
 // threads, results bitwise-identical to the one-thread run). A group at table 1's density
 // (8 particles per 0.2123 m) is stepped on 1 and on 2 threads from the same start; the
-// states (x, y, u, v) must agree bit for bit and so must the contact counters.
+// states (x, y, u, v) must agree bit for bit and so must the contact counters and the
+// event log. On 2 threads the contacts run in two lanes (scheduler.hpp); the lanes' undo
+// is checked by forcing every lane step to fall back to one lane.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -27,23 +30,27 @@ struct Case {
     int n;
     CollisionTiming timing;
     int steps;
+    bool dense = false;  // tau* = 1 and ten times the density: collisions in every lane
 };
 
 void PrintTo(const Case& c, std::ostream* os) {
-    *os << "N = " << c.n << ", " << to_string(c.timing) << " timing, " << c.steps << " steps";
+    *os << "N = " << c.n << ", " << to_string(c.timing) << " timing, " << c.steps << " steps"
+        << (c.dense ? ", dense" : "");
 }
 
 std::string name_of(const ::testing::TestParamInfo<Case>& info) {
-    return fmt::format("N{}_{}", info.param.n, to_string(info.param.timing));
+    return fmt::format("N{}_{}{}", info.param.n, to_string(info.param.timing),
+                       info.param.dense ? "_dense" : "");
 }
 
 Scene group(const Case& c) {
     Scene s;
     s.mode = Mode::group;
     s.flow.tau_star = 0.16;
+    if (c.dense) s.flow.u_star = 0.2506, s.flow.tau_star = 1.0;
     s.effects.particle_collisions = s.effects.periodic_x = true;
     s.numerics.collision_timing = c.timing;
-    s.domain.length = c.n / kTable1Density;
+    s.domain.length = c.n / (kTable1Density * (c.dense ? 10.0 : 1.0));
     s.particles.count = c.n;
     return s;
 }
@@ -51,10 +58,12 @@ Scene group(const Case& c) {
 struct Result {
     std::vector<double> x, y, u, v;
     ContactCounters counters;
+    std::vector<Event> events;
+    std::uint64_t lane_steps = 0, lane_fallbacks = 0;
 };
 
 // `steps` steps of the group on `threads` threads, statistics counting after the first 10.
-Result run(const Case& c, int threads) {
+Result run(const Case& c, int threads, bool force_fallback = false) {
 #ifdef _OPENMP
     const int saved = omp_get_max_threads();
     omp_set_num_threads(threads);
@@ -66,16 +75,25 @@ Result run(const Case& c, int threads) {
     auto& st = e.state();
     for (std::size_t i = 0; i < std::size_t(c.n); ++i) {
         const auto r = [&](std::uint64_t j) { return random_at(5, StreamDomain::placement, i, j); };
-        st.x[i] = *s.domain.length * (double(i) + 0.5) / c.n;
-        st.y[i] = kD * (0.6 + 5.4 * r(0));
+        const double slot = c.dense ? double(i / 2) + 0.5 : double(i) + 0.5;
+        st.x[i] = *s.domain.length * slot / (c.dense ? (c.n + 1) / 2 : c.n);
+        // Dense: two layers, 1.2 d apart in y, so that the start has no overlap.
+        st.y[i] = c.dense ? kD * (0.6 + 1.2 * double(i % 2) + 0.2 * r(0))
+                          : kD * (0.6 + 5.4 * r(0));
         st.u[i] = 0.5 + 0.6 * r(1);
         st.v[i] = -0.3 + 0.6 * r(2);
     }
-    for (int k = 0; k < c.steps; ++k) e.step(std::uint64_t(k), k >= 10);
+    e.scheduler().force_lane_fallback(force_fallback);
+    std::vector<Event> events;
+    for (int k = 0; k < c.steps; ++k) {
+        e.step(std::uint64_t(k), k >= 10);
+        events.insert(events.end(), e.step_events().begin(), e.step_events().end());
+    }
 #ifdef _OPENMP
     omp_set_num_threads(saved);
 #endif
-    return {st.x, st.y, st.u, st.v, e.contacts().counters()};
+    return {st.x, st.y, st.u, st.v, e.contacts().counters(), events,
+            e.contacts().lane_steps(), e.contacts().lane_fallbacks()};
 }
 
 // The first index where two arrays differ in their bits, or -1.
@@ -90,11 +108,24 @@ bool same_bits(double a, double b) {
     return std::memcmp(&a, &b, sizeof a) == 0;
 }
 
-class Threads : public ::testing::TestWithParam<Case> {};
+// The first event where two logs differ (in any field's bits), or -1.
+long first_event_difference(const std::vector<Event>& a, const std::vector<Event>& b) {
+    if (a.size() != b.size()) return long(std::min(a.size(), b.size()));
+    for (std::size_t k = 0; k < a.size(); ++k) {
+        const Event &p = a[k], &q = b[k];
+        const bool same = p.kind == q.kind && p.i == q.i && p.j == q.j &&
+                          p.elastic_fallback == q.elastic_fallback && same_bits(p.t, q.t) &&
+                          same_bits(p.x, q.x) && same_bits(p.y, q.y) &&
+                          same_bits(p.alpha, q.alpha) && same_bits(p.u_out, q.u_out) &&
+                          same_bits(p.v_out, q.v_out) && same_bits(p.momentum_up, q.momentum_up) &&
+                          same_bits(p.energy_change, q.energy_change) &&
+                          same_bits(p.momentum_error, q.momentum_error);
+        if (!same) return long(k);
+    }
+    return -1;
+}
 
-TEST_P(Threads, TwoThreadsGiveTheOneThreadBits) {
-    const Case c = GetParam();
-    const Result one = run(c, 1), two = run(c, 2);
+void expect_same(const Case& c, const Result& one, const Result& two) {
     ASSERT_GT(one.counters.bed_impacts, 0u) << "the test needs contacts to mean anything";
     const std::pair<const char*, const std::vector<double>*> arrays[] = {
         {"x", &one.x}, {"y", &one.y}, {"u", &one.u}, {"v", &one.v}};
@@ -120,6 +151,42 @@ TEST_P(Threads, TwoThreadsGiveTheOneThreadBits) {
         << p.max_overlap << " vs " << q.max_overlap;
     EXPECT_TRUE(same_bits(p.max_momentum_error, q.max_momentum_error))
         << p.max_momentum_error << " vs " << q.max_momentum_error;
+    EXPECT_EQ(first_event_difference(one.events, two.events), -1)
+        << one.events.size() << " events on 1 thread, " << two.events.size() << " on 2";
+}
+
+class Threads : public ::testing::TestWithParam<Case> {};
+
+TEST_P(Threads, TwoThreadsGiveTheOneThreadBits) {
+    const Case c = GetParam();
+    const Result one = run(c, 1), two = run(c, 2);
+    expect_same(c, one, two);
+    EXPECT_EQ(one.lane_steps, 0u);
+#ifdef _OPENMP
+    // At table 1's density every step of the 2-thread run has its contacts in two lanes,
+    // none undone. Dense, there is rarely a gap to cut at (the contacts then run as one
+    // lane), which is what that case checks.
+    if (!c.dense) {
+        EXPECT_EQ(two.lane_steps, std::uint64_t(c.steps));
+        EXPECT_EQ(two.lane_fallbacks, 0u);
+    }
+    std::printf("2 threads: %llu of %d steps in lanes, %llu of them undone\n",
+                static_cast<unsigned long long>(two.lane_steps), c.steps,
+                static_cast<unsigned long long>(two.lane_fallbacks));
+#endif
+}
+
+// A lane step undone (as after a conflict) and run again as one lane gives the same bits.
+TEST_P(Threads, LanesUndoneAndRunAgainGiveTheOneThreadBits) {
+    const Case c = GetParam();
+    const Result one = run(c, 1), forced = run(c, 2, true);
+    expect_same(c, one, forced);
+#ifdef _OPENMP
+    if (!c.dense) {
+        EXPECT_GT(forced.lane_steps, 0u);
+    }
+    EXPECT_EQ(forced.lane_fallbacks, forced.lane_steps);
+#endif
 }
 
 // 20000: the issue's test size. 40003: above the current engine's parallel threshold
@@ -127,7 +194,9 @@ TEST_P(Threads, TwoThreadsGiveTheOneThreadBits) {
 INSTANTIATE_TEST_SUITE_P(Group, Threads,
                          ::testing::Values(Case{20000, CollisionTiming::paper, 50},
                                            Case{40003, CollisionTiming::paper, 50},
-                                           Case{20000, CollisionTiming::ordered, 50}),
+                                           Case{20000, CollisionTiming::ordered, 50},
+                                           Case{20000, CollisionTiming::paper, 100, true},
+                                           Case{20000, CollisionTiming::ordered, 100, true}),
                          name_of);
 
 }  // namespace
