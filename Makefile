@@ -77,7 +77,7 @@ test-portable:
 # Google Benchmark: items/s = particle-steps/s (frames/s for the renderer).
 bench: $(BIN)
 	@mkdir -p $(OUT)/bench
-	$(BUILD)/bin/bedload_bench --benchmark_out=$(OUT)/bench/bench.json --benchmark_out_format=json
+	OMP_PROC_BIND=close OMP_PLACES=cores $(BUILD)/bin/bedload_bench --benchmark_out=$(OUT)/bench/bench.json --benchmark_out_format=json
 
 clean:
 	rm -rf $(BUILD) $(PORTABLE_BUILD) $(OUT)

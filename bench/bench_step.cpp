@@ -562,6 +562,12 @@ void register_all() {
     benchmark::AddCustomContext("dense_particles_per_m",
                                 fmt::format("{:.6g}", kTable1Density * kDenseFactor));
     benchmark::AddCustomContext("spin_up_steps", std::to_string(kSpinUpSteps));
+    // Unbound, the one-thread benchmarks migrate between the cores and lose their caches
+    // (about 30 % at N = 1e5 here): `make bench` binds the threads to cores.
+    const char* bind = std::getenv("OMP_PROC_BIND");
+    const char* places = std::getenv("OMP_PLACES");
+    benchmark::AddCustomContext("omp_proc_bind", bind ? bind : "(unset)");
+    benchmark::AddCustomContext("omp_places", places ? places : "(unset)");
     benchmark::AddCustomContext("lammps_anchor_particle_steps_per_s",
                                 "16.6e6 (quoted from the issue, one core; not measured)");
 

@@ -198,8 +198,8 @@ void ContactScheduler::replace_path(Lane& L, ParticleArrays& s, std::uint32_t i,
 
 void ContactScheduler::save(Lane& L, const ParticleArrays& s, std::uint32_t i) {
     // Before its first contact of the step a particle has no record (paper and ordered
-    // timing), so that is when its fields are saved.
-    if (path_of_[i] >= 0) return;
+    // timing), so that is when its fields are saved; one lane is never undone.
+    if (active_lanes_ == 1 || path_of_[i] >= 0) return;
     L.saved.push_back(Saved{i, s.resting[i], s.patch_active[i], s.patch_origin[i],
                             s.patch_count[i], s.draws[i]});
 }
