@@ -260,7 +260,8 @@ void step_benchmark(benchmark::State& state, const Variant& v, int threads) {
     Engine& e = *sp->engine;
     const Threads scope(threads);
     const ContactCounters c0 = e.contacts().counters();
-    const std::uint64_t lanes0 = e.contacts().lane_steps(), fallbacks0 = e.contacts().lane_fallbacks();
+    const std::uint64_t lanes0 = e.contacts().lane_steps(),
+                        fallbacks0 = e.contacts().lane_fallbacks();
     const std::uint64_t k0 = sp->step;
     // Counted around each step only: the harness allocates a dozen times per benchmark
     // run between its iterations, which is not the engine's doing.
@@ -283,8 +284,7 @@ void step_benchmark(benchmark::State& state, const Variant& v, int threads) {
     state.counters["allocations_per_step"] = double(in_steps) / steps;
     // Steps whose contacts ran in parallel lanes, and lane steps undone and run serially.
     state.counters["lane_steps"] = double(e.contacts().lane_steps() - lanes0) / steps;
-    state.counters["lane_fallbacks"] =
-        double(e.contacts().lane_fallbacks() - fallbacks0) / steps;
+    state.counters["lane_fallbacks"] = double(e.contacts().lane_fallbacks() - fallbacks0) / steps;
     state.counters["first_step_ms"] = sp->first_step_s * 1e3;
 }
 

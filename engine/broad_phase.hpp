@@ -45,7 +45,8 @@ class BroadPhase {
             const std::uint32_t id = order_[k];
             const double key = keys_[k];
             std::size_t m = k;
-            while (m > floor && (keys_[m - 1] > key || (keys_[m - 1] == key && order_[m - 1] > id))) {
+            while (m > floor &&
+                   (keys_[m - 1] > key || (keys_[m - 1] == key && order_[m - 1] > id))) {
                 order_[m] = order_[m - 1];
                 keys_[m] = keys_[m - 1];
                 --m;

@@ -5,6 +5,7 @@
 #pragma once
 #include <algorithm>
 #include <cstddef>
+#include <exception>
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -38,6 +39,28 @@ inline std::size_t chunks(std::size_t n) {
 // Runs body(first, last) over the fixed chunks of [0, n), on the threads when n is
 // large. Small systems never enter a parallel region (forking a team of one still costs
 // microseconds).
+// An exception may not leave a parallel region (the program would terminate): the first
+// chunk's exception, in chunk order, is kept and rethrown after it.
+class ChunkErrors {
+  public:
+    template <class F>
+    void run(std::ptrdiff_t chunk, F&& f) {
+        try {
+            f();
+        } catch (...) {
+#pragma omp critical(bedload_chunk_error)
+            if (!error_ || chunk < chunk_) error_ = std::current_exception(), chunk_ = chunk;
+        }
+    }
+    void rethrow() const {
+        if (error_) std::rethrow_exception(error_);
+    }
+
+  private:
+    std::exception_ptr error_;
+    std::ptrdiff_t chunk_ = 0;
+};
+
 template <class Body>
 void for_chunks(std::size_t n, Body&& body) {
     const auto count = std::ptrdiff_t(chunks(n));
@@ -46,9 +69,12 @@ void for_chunks(std::size_t n, Body&& body) {
             body(std::size_t(c) * kChunk, std::min(n, std::size_t(c + 1) * kChunk));
         return;
     }
+    ChunkErrors errors;
 #pragma omp parallel for schedule(static)
     for (std::ptrdiff_t c = 0; c < count; ++c)
-        body(std::size_t(c) * kChunk, std::min(n, std::size_t(c + 1) * kChunk));
+        errors.run(
+            c, [&] { body(std::size_t(c) * kChunk, std::min(n, std::size_t(c + 1) * kChunk)); });
+    errors.rethrow();
 }
 
 // The largest body(first, last) over the chunks; max is exact, so the result does not
@@ -63,10 +89,14 @@ double max_over_chunks(std::size_t n, double init, Body&& body) {
                 best, body(std::size_t(c) * kChunk, std::min(n, std::size_t(c + 1) * kChunk)));
         return best;
     }
+    ChunkErrors errors;
 #pragma omp parallel for schedule(static) reduction(max : best)
     for (std::ptrdiff_t c = 0; c < count; ++c)
-        best =
-            std::max(best, body(std::size_t(c) * kChunk, std::min(n, std::size_t(c + 1) * kChunk)));
+        errors.run(c, [&] {
+            best = std::max(
+                best, body(std::size_t(c) * kChunk, std::min(n, std::size_t(c + 1) * kChunk)));
+        });
+    errors.rethrow();
     return best;
 }
 

@@ -33,8 +33,8 @@ inline void prefetch(const void* p) {
 // Brings particle i's fields towards the cache: a contact reads a dozen arrays at one
 // index, and without this each is a separate miss (the bed stage at N >= 1e5).
 void prefetch_particle(const ParticleArrays& s, std::uint32_t i) {
-    for (const std::vector<double>* a : {&s.x, &s.y, &s.u, &s.v, &s.x_end, &s.y_end, &s.u_end,
-                                         &s.v_end, &s.patch_origin})
+    for (const std::vector<double>* a :
+         {&s.x, &s.y, &s.u, &s.v, &s.x_end, &s.y_end, &s.u_end, &s.v_end, &s.patch_origin})
         prefetch(a->data() + i);
     prefetch(s.id.data() + i);
     prefetch(s.draws.data() + i);
@@ -172,8 +172,7 @@ Segment ContactScheduler::chord(const ParticleArrays& s, std::uint32_t i) const 
                           Vec2(s.u_end[i], s.v_end[i]));
 }
 
-ContactScheduler::Path& ContactScheduler::touch(Lane& L, const ParticleArrays& s,
-                                                std::uint32_t i) {
+ContactScheduler::Path& ContactScheduler::touch(Lane& L, const ParticleArrays& s, std::uint32_t i) {
     if (path_of_[i] >= 0) return L.paths[std::size_t(path_of_[i] & kIndexMask)];
     Path p;
     p.seg = chord(s, i);
@@ -200,8 +199,8 @@ void ContactScheduler::save(Lane& L, const ParticleArrays& s, std::uint32_t i) {
     // Before its first contact of the step a particle has no record (paper and ordered
     // timing), so that is when its fields are saved; one lane is never undone.
     if (active_lanes_ == 1 || path_of_[i] >= 0) return;
-    L.saved.push_back(Saved{i, s.resting[i], s.patch_active[i], s.patch_origin[i],
-                            s.patch_count[i], s.draws[i]});
+    L.saved.push_back(
+        Saved{i, s.resting[i], s.patch_active[i], s.patch_origin[i], s.patch_count[i], s.draws[i]});
 }
 
 void ContactScheduler::push(Lane& L, const Candidate& c) {
@@ -324,8 +323,8 @@ void ContactScheduler::apply_bed(Lane& L, ParticleArrays& s, const Candidate& c,
     emit(ev);
     if (bed_.stopping && saltation_stops(v_out, bed_.stop_speed)) {
         ++L.counters.stops;
-        emit(Event{t, EventKind::stop, std::int32_t(i), -1, c.bed.position.x(),
-                   c.bed.position.y()});
+        emit(
+            Event{t, EventKind::stop, std::int32_t(i), -1, c.bed.position.x(), c.bed.position.y()});
         s.resting[i] = 1;
         replace_path(L, s, i, Segment::straight(c.bed.position, Vec2::Zero(), c.r, dt_));
     } else {
@@ -385,8 +384,7 @@ void ContactScheduler::apply_pair(Lane& L, ParticleArrays& s, const Candidate& c
     }
     if (paper_mode_) {
         const auto pair = pair_key(i, j);
-        L.paper_done.insert(std::lower_bound(L.paper_done.begin(), L.paper_done.end(), pair),
-                            pair);
+        L.paper_done.insert(std::lower_bound(L.paper_done.begin(), L.paper_done.end(), pair), pair);
     }
     replace_path(L, s, i, restart(s, i, c.r, pi, out.v1));
     replace_path(L, s, j, restart(s, j, c.r, pj, out.v2));
@@ -507,7 +505,8 @@ void ContactScheduler::find_pair_candidates(const ParticleArrays& s) {
                     picked[count] = std::uint32_t(k);
                     count += (keys[k + 1] <= hi[k - first]) & (resting[order[k]] == 0);
                 }
-                for (std::size_t k = inner; k < last; ++k) {  // the last place: its next is an image
+                for (std::size_t k = inner; k < last;
+                     ++k) {  // the last place: its next is an image
                     picked[count] = std::uint32_t(k);
                     count += (broad_.next_key(k) <= hi[k - first]) & (resting[order[k]] == 0);
                 }
@@ -813,7 +812,8 @@ void ContactScheduler::resolve(ParticleArrays& s, double t, double dt, std::vect
         ++lane_steps_;
         std::exception_ptr error;
         bool conflict = false;
-#pragma omp parallel for schedule(static, 1) num_threads(int(active_lanes_)) reduction(|| : conflict)
+#pragma omp parallel for schedule(static, 1) num_threads(int(active_lanes_)) reduction(|| \
+                                                                                       : conflict)
         for (std::ptrdiff_t l = 0; l < std::ptrdiff_t(active_lanes_); ++l) {
             Lane& L = lanes_[std::size_t(l)];
             try {

@@ -218,8 +218,8 @@ class ContactScheduler {
     std::vector<std::int32_t> path_of_;  // the record's code (record()), or -1: the chord
     std::vector<Lane> lanes_;            // lanes_[0] alone when contacts run serially
     std::size_t active_lanes_ = 1;
-    std::vector<Candidate> initial_;     // the candidates found before any contact
-    std::vector<Rk45Piece> pieces_;      // dense timing with rk45: the paths' substeps
+    std::vector<Candidate> initial_;  // the candidates found before any contact
+    std::vector<Rk45Piece> pieces_;   // dense timing with rk45: the paths' substeps
     double max_excursion_ = 0.0;
     std::vector<std::vector<Candidate>> found_;  // per thread, before the merge
     // Per thread, one chunk of places or particles: the sweep's reach and the places (or

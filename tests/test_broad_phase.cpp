@@ -44,8 +44,12 @@ double uniform(std::uint64_t k, std::uint64_t j) {
 struct ThreadCount {
 #ifdef _OPENMP
     int saved = omp_get_max_threads();
-    explicit ThreadCount(int n) { omp_set_num_threads(n); }
-    ~ThreadCount() { omp_set_num_threads(saved); }
+    explicit ThreadCount(int n) {
+        omp_set_num_threads(n);
+    }
+    ~ThreadCount() {
+        omp_set_num_threads(saved);
+    }
 #else
     explicit ThreadCount(int) {}
 #endif

@@ -78,8 +78,7 @@ Result run(const Case& c, int threads, bool force_fallback = false) {
         const double slot = c.dense ? double(i / 2) + 0.5 : double(i) + 0.5;
         st.x[i] = *s.domain.length * slot / (c.dense ? (c.n + 1) / 2 : c.n);
         // Dense: two layers, 1.2 d apart in y, so that the start has no overlap.
-        st.y[i] = c.dense ? kD * (0.6 + 1.2 * double(i % 2) + 0.2 * r(0))
-                          : kD * (0.6 + 5.4 * r(0));
+        st.y[i] = c.dense ? kD * (0.6 + 1.2 * double(i % 2) + 0.2 * r(0)) : kD * (0.6 + 5.4 * r(0));
         st.u[i] = 0.5 + 0.6 * r(1);
         st.v[i] = -0.3 + 0.6 * r(2);
     }
@@ -92,8 +91,14 @@ Result run(const Case& c, int threads, bool force_fallback = false) {
 #ifdef _OPENMP
     omp_set_num_threads(saved);
 #endif
-    return {st.x, st.y, st.u, st.v, e.contacts().counters(), events,
-            e.contacts().lane_steps(), e.contacts().lane_fallbacks()};
+    return {st.x,
+            st.y,
+            st.u,
+            st.v,
+            e.contacts().counters(),
+            events,
+            e.contacts().lane_steps(),
+            e.contacts().lane_fallbacks()};
 }
 
 // The first index where two arrays differ in their bits, or -1.
