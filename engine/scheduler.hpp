@@ -69,13 +69,7 @@ class ContactScheduler {
         std::uint8_t kind;  // 0 bed, 1 pair
         std::uint32_t i, j;
         std::uint32_t version_i, version_j;
-        BedContact bed;
-        bool operator>(const Candidate& o) const {
-            if (r != o.r) return r > o.r;
-            if (kind != o.kind) return kind > o.kind;
-            if (i != o.i) return i > o.i;
-            return j > o.j;
-        }
+        BedContact bed;  // ordered through its HeapKey
     };
     // The path of a particle whose motion this step is no longer its chord (after a
     // contact, or always in dense timing). Untouched particles have no record: their
