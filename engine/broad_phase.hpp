@@ -167,6 +167,38 @@ class BroadPhase {
 
     const std::vector<std::uint32_t>& order() const { return order_; }
     std::uint32_t place(std::uint32_t i) const { return place_[i]; }  // i's sorted place
+
+    // Walks the places before k, nearest first (scan_back), or k and the places after it
+    // (scan_from), as f(m, offset): x_m + offset is the start x of m's image on k's side
+    // of the periodic boundary. Stops when f returns false or n - 1 places have been
+    // walked; returns true when the walk ran into the end of a non-periodic domain.
+    template <class F>
+    bool scan_back(std::size_t k, F&& f) const {
+        const std::size_t n = order_.size();
+        double offset = 0.0;
+        for (std::size_t m = k, visited = 0; visited + 1 < n; ++visited) {
+            if (m == 0) {
+                if (!periodic_.enabled) return true;
+                m = n, offset = -periodic_.length;
+            }
+            --m;
+            if (!f(m, offset)) return false;
+        }
+        return false;
+    }
+    template <class F>
+    bool scan_from(std::size_t k, F&& f) const {
+        const std::size_t n = order_.size();
+        double offset = 0.0;
+        for (std::size_t m = k, visited = 0; visited + 1 < n; ++visited, ++m) {
+            if (m == n) {
+                if (!periodic_.enabled) return true;
+                m = 0, offset = periodic_.length;
+            }
+            if (!f(m, offset)) return false;
+        }
+        return false;
+    }
     // Prefetch hints for the contact loop: i's place, then the order and keys around it.
     void prefetch_place(std::uint32_t i) const {
         if (i < place_.size()) __builtin_prefetch(&place_[i]);

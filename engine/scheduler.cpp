@@ -561,25 +561,16 @@ void ContactScheduler::Lane::sort_initial() {
 bool ContactScheduler::gap_before(const ParticleArrays& s, std::size_t place, double reach) const {
     // No particle before `place` (in the sweep's direction, images included) reaches it:
     // the test of the sweep's first pass, for every place within one window before it.
-    const std::size_t n = broad_.size();
     const std::uint32_t* order = broad_.order().data();
     const double* keys = broad_.keys().data();
-    const double len = periodic_.enabled ? periodic_.length : 0.0;
     const double window = reach + max_excursion_;
-    double shift = 0.0;
-    std::size_t k = place;
-    for (std::size_t visited = 0; visited + 1 < n; ++visited) {
-        if (k == 0) {
-            if (!periodic_.enabled) return true;
-            k = n, shift = len;
-        }
-        --k;
-        if (keys[k] - shift < keys[place] - window) return true;
-        const std::uint32_t i = order[k];
-        if (s.resting[i]) continue;
-        if (std::max(keys[k], s.x_end[i]) - shift + reach >= keys[place]) return false;
-    }
-    return false;
+    bool gap = false;  // the walk ends without a verdict: every other place is in the window
+    const bool domain_end = broad_.scan_back(place, [&](std::size_t m, double offset) {
+        if (keys[m] + offset < keys[place] - window) return !(gap = true);
+        const std::uint32_t i = order[m];
+        return s.resting[i] || std::max(keys[m], s.x_end[i]) + offset + reach < keys[place];
+    });
+    return domain_end || gap;
 }
 
 bool ContactScheduler::split_lanes(const ParticleArrays& s, std::size_t count) {
@@ -607,38 +598,27 @@ bool ContactScheduler::split_lanes(const ParticleArrays& s, std::size_t count) {
 bool ContactScheduler::lanes_stayed_apart(const ParticleArrays& s) const {
     // Across every cut, the paths swept this step on either side stay d apart: then no
     // contact joined two lanes, and one lane would have found exactly the same contacts.
-    const std::size_t n = broad_.size();
     const std::uint32_t* order = broad_.order().data();
     const double* keys = broad_.keys().data();
-    const double len = periodic_.enabled ? periodic_.length : 0.0;
     double excursion = max_excursion_;
     for (std::size_t l = 0; l < active_lanes_; ++l)
         excursion = std::max(excursion, lanes_[l].max_excursion);
-    const double d = physics_.d;
+    const double d = physics_.d, span = 2.0 * excursion + d;
     for (std::size_t l = 0; l < active_lanes_; ++l) {
         const std::size_t cut = lanes_[l].first_place;
         // The highest reach of the paths before the cut, the lowest after it.
         double before = -std::numeric_limits<double>::infinity();
         double after = std::numeric_limits<double>::infinity();
-        double shift = 0.0;
-        for (std::size_t k = cut, visited = 0; visited + 1 < n; ++visited) {
-            if (k == 0) {
-                if (!periodic_.enabled) break;
-                k = n, shift = len;
-            }
-            --k;
-            if (keys[k] - shift < keys[cut] - 2.0 * excursion - d) break;
-            before = std::max(before, hull_hi(s, order[k]) - shift);
-        }
-        shift = 0.0;
-        for (std::size_t k = cut, visited = 0; visited + 1 < n; ++visited, ++k) {
-            if (k == n) {
-                if (!periodic_.enabled) break;
-                k = 0, shift = len;
-            }
-            if (keys[k] + shift > keys[cut] + 2.0 * excursion + d) break;
-            after = std::min(after, hull_lo(s, order[k]) + shift);
-        }
+        broad_.scan_back(cut, [&](std::size_t m, double offset) {
+            if (keys[m] + offset < keys[cut] - span) return false;
+            before = std::max(before, hull_hi(s, order[m]) + offset);
+            return true;
+        });
+        broad_.scan_from(cut, [&](std::size_t m, double offset) {
+            if (keys[m] + offset > keys[cut] + span) return false;
+            after = std::min(after, hull_lo(s, order[m]) + offset);
+            return true;
+        });
         if (!(before + d < after)) return false;
     }
     return true;

@@ -23,7 +23,7 @@ set(BEDLOAD_COMPARE_BUILD_DIR ${_compare_default} CACHE PATH
 add_executable(bedload_arch_tests arch/test_arch.cpp)
 target_link_libraries(bedload_arch_tests PRIVATE bedload_engine GTest::gtest GTest::gtest_main)
 target_compile_definitions(bedload_arch_tests PRIVATE
-  BEDLOAD_BINARY="$<TARGET_FILE:bedload>"
+  BEDLOAD_BINARY="$<TARGET_FILE:bedload>" BEDLOAD_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   BEDLOAD_COMPARE_BINARY="${BEDLOAD_COMPARE_BUILD_DIR}/bin/bedload"
   BEDLOAD_ARCH_NAME="${BEDLOAD_ARCH}" BEDLOAD_COMPARE_ARCH="${BEDLOAD_COMPARE_ARCH}")
 add_test(NAME ArchCompare.BuildOtherCli

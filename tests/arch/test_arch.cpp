@@ -29,6 +29,7 @@
 #include "engine/rng.hpp"
 #include "engine/run_file.hpp"
 #include "engine/scene.hpp"
+#include "tests/test_util.hpp"
 
 namespace fs = std::filesystem;
 using namespace bedload;
@@ -47,19 +48,6 @@ constexpr long kCountTol = 2;          // events
 constexpr double kPdfL1Tol = 1e-3;
 constexpr double kD = 0.004;
 constexpr int kN = 16;  // two table-1 slabs: 8 particles per 0.2123 m
-
-struct Dir {
-    fs::path path;
-    Dir() {
-        std::string t = (fs::temp_directory_path() / "bedload-arch-XXXXXX").string();
-        if (!mkdtemp(t.data())) throw std::runtime_error("mkdtemp failed");
-        path = t;
-    }
-    ~Dir() {
-        std::error_code ec;
-        fs::remove_all(path, ec);
-    }
-};
 
 // The table-1 group physics with explicit initial states: no pre-run, a fixed N, 0.6 s.
 std::string scene_yaml(const std::string& integrator, const std::string& timing) {
@@ -106,10 +94,10 @@ TEST_P(ArchCompare, ShortRunAgreesWithinTolerance) {
         << "the " << kOtherArch << " CLI " << kOther
         << " is missing: `make test` builds it (or the ArchCompare.BuildOtherCli setup test)";
     const auto [integrator, timing] = GetParam();
-    const Dir dir;
-    const fs::path scene = dir.path / "scene.yaml";
+    const test::TempDir dir;
+    const fs::path scene = dir.path() / "scene.yaml";
     std::ofstream(scene) << scene_yaml(integrator, timing);
-    const fs::path a = dir.path / (kThisArch + ".h5"), b = dir.path / (kOtherArch + ".h5");
+    const fs::path a = dir.path() / (kThisArch + ".h5"), b = dir.path() / (kOtherArch + ".h5");
     run(kThis, scene, a);
     run(kOther, scene, b);
     if (HasFatalFailure()) return;
