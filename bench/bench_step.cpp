@@ -17,6 +17,8 @@
 //  Step/all_pairs/N           full_physics with the all-pairs broad phase (the oracle),
 //                             started from the sweep's spun-up state
 //  Step/full_physics_threads/N/threads:T  full_physics on T OpenMP threads
+//  Ratios/interleaved/N       blocks of the bare kernel, full_physics on one thread and on
+//                             two, taking turns: the ratios with the machine's drift removed
 //  Memory/full_physics/N      resident bytes per particle of an engine (trajectories aside)
 //  Output/trajectory_{double,float32}/N   run-file frames: seconds and bytes per frame
 //  GroupRun_table1, SingleRun_table1      the table-1 runs to convergence
@@ -368,6 +370,48 @@ void BareKernelRK4(benchmark::State& state) {
     state.counters["threads"] = 1;
 }
 
+// ---- Ratios measured interleaved. The machine's speed drifts (by up to 2x over minutes,
+// and its two cores differ at times), so ratios of benchmarks run one after another
+// carry that drift. Here blocks of steps of the bare kernel, the engine on one thread
+// and the engine on two take turns, each block timed on its own, and the ratios are
+// those of the summed times.
+
+constexpr int kInterleavedBlock = 10;  // steps per block
+
+void InterleavedRatios(benchmark::State& state) {
+    const int n = int(state.range(0));
+    Spun* sp = spun(Variant{"full_physics"}, n, state);
+    if (!sp) return;
+    Engine& e = *sp->engine;
+    BareKernel bare(n);
+    const int two = std::min(2, cores());
+    double seconds[3] = {0, 0, 0};  // bare kernel, engine on one thread, engine on two
+    for (auto _ : state) {
+        for (int mode = 0; mode < 3; ++mode) {
+            const Threads scope(mode == 2 ? two : 1);
+            const auto t0 = Clock::now();
+            for (int k = 0; k < kInterleavedBlock; ++k) {
+                if (mode == 0) {
+                    bare.step();
+                    benchmark::DoNotOptimize(bare.x_end.data());
+                    benchmark::ClobberMemory();
+                } else {
+                    e.step(sp->step++, true);
+                }
+            }
+            seconds[mode] += seconds_since(t0);
+        }
+    }
+    const double steps = double(state.iterations()) * kInterleavedBlock * n;
+    common_counters(state, n, e.dt());
+    state.counters["two_threads"] = two;  // not "threads": the row is one benchmark
+    state.counters["bare_per_s"] = steps / seconds[0];
+    state.counters["one_thread_per_s"] = steps / seconds[1];
+    state.counters["two_threads_per_s"] = steps / seconds[2];
+    state.counters["one_thread_to_bare"] = seconds[0] / seconds[1];
+    state.counters["two_threads_to_one"] = seconds[1] / seconds[2];
+}
+
 // ---- Memory: resident bytes per particle of an engine, after its spin-up and its steps.
 
 double resident_bytes() {
@@ -610,6 +654,12 @@ void register_all() {
     for (int n : {10, 100, 1000, 10000, 100000, 1000000}) step(ordered, n);
     const Variant dense{"dense", CollisionTiming::paper, true};
     for (int n : {100, 1000, 10000, 100000, 1000000}) step(dense, n);
+
+    for (const auto& [n, iterations] : {std::pair{10000, 200}, {100000, 20}, {1000000, 4}})
+        benchmark::RegisterBenchmark("Ratios/interleaved", InterleavedRatios)
+            ->Arg(n)
+            ->Iterations(iterations)
+            ->UseRealTime();
 
     for (bool f32 : {false, true})
         for (int n : {10000, 100000})

@@ -82,23 +82,32 @@ void Engine::step(std::uint64_t step_index, bool counting) {
 }
 
 void Engine::apply_boundaries() {
-    // Periodic x (spec 1.5), and the count of non-finite states.
+    // Periodic x (spec 1.5), and the count of non-finite states. Almost no particle
+    // crosses an end in a step: a vector pass counts the crossings and the non-finite
+    // states, and only a chunk with a crossing is walked again to wrap it.
     std::atomic<std::size_t> bad{0};
     for_chunks(state_.size(), [&](std::size_t first, std::size_t last) {
         double *x = state_.x.data(), *origin = state_.patch_origin.data();
         const double *y = state_.y.data(), *u = state_.u.data(), *v = state_.v.data();
         std::int64_t* wraps = state_.wraps.data();
         const double length = periodic_.length;
-        std::size_t lost = 0;
+        const bool periodic = periodic_.enabled;
+        // Counted in doubles: GCC 12 does not vectorise an integer sum here.
+        double lost = 0.0, outside = 0.0;
+#pragma omp simd reduction(+ : lost, outside)
         for (std::size_t i = first; i < last; ++i) {
-            if (periodic_.enabled && !(x[i] >= 0.0 && x[i] < length)) {
-                const long long crossed = periodic_.wrap(x[i]);
-                wraps[i] += crossed;
-                origin[i] -= double(crossed) * length;
-            }
-            lost += !std::isfinite(x[i] + y[i] + u[i] + v[i]);
+            const double sum = x[i] + y[i] + u[i] + v[i];
+            lost += sum - sum == 0.0 ? 0.0 : 1.0;  // inf or NaN somewhere
+            outside += periodic && !(x[i] >= 0.0 && x[i] < length) ? 1.0 : 0.0;
         }
-        bad += lost;
+        if (outside > 0.0)
+            for (std::size_t i = first; i < last; ++i)
+                if (!(x[i] >= 0.0 && x[i] < length)) {
+                    const long long crossed = periodic_.wrap(x[i]);
+                    wraps[i] += crossed;
+                    origin[i] -= double(crossed) * length;
+                }
+        bad += std::size_t(lost);
     });
     nan_count_ += bad.load();
 }

@@ -72,12 +72,37 @@ struct Builder {
             t.pass = (!lo || t.value >= *lo) && (!hi || t.value <= *hi);
         out.push_back(std::move(t));
     }
+
+    // A ratio that one benchmark measured itself (Ratios/interleaved: its blocks take
+    // turns, so the machine's drift cancels), read from the counter `key`.
+    void counter(std::string quantity, const std::string& base, long long n, const std::string& key,
+                 const std::string& num_key, const std::string& den_key, std::string target,
+                 std::optional<double> lo) {
+        BenchTarget t;
+        t.quantity = std::move(quantity);
+        t.target = std::move(target);
+        t.note = "measured interleaved: blocks of 10 steps of each take turns in one benchmark";
+        const BenchRow* r = b.find(base, n);
+        const double v = r ? r->counter(key) : kNaN;
+        if (!std::isfinite(v)) {
+            t.measured = "not measured";
+            t.note = why_missing(b, base, n);
+            out.push_back(std::move(t));
+            return;
+        }
+        t.compared = code(r->name) + " (" + code(key) + ")";
+        t.value = v;
+        t.measured = fmt::format("{:.3g} ({} ÷ {})", v, rate(r->counter(num_key)),
+                                 rate(r->counter(den_key)));
+        if (lo) t.pass = v >= *lo;
+        out.push_back(std::move(t));
+    }
 };
 
 }  // namespace
 
 bool particle_step_family(const std::string& family) {
-    for (const char* p : {"Output", "Memory", "Render", "GroupRun", "SingleRun"})
+    for (const char* p : {"Output", "Memory", "Render", "GroupRun", "SingleRun", "Ratios"})
         if (family.rfind(p, 0) == 0) return false;
     return true;
 }
@@ -131,6 +156,11 @@ std::vector<BenchTarget> bench_targets(const Bench& b) {
         }
         t.out.push_back(x);
     }
+    const std::string interleaved = "Ratios/interleaved";
+    t.counter(
+        "Throughput at N = 10<sup>5</sup>, one core, against the bare kernel, interleaved "
+        "with it",
+        interleaved, kN5, "one_thread_to_bare", "one_thread_per_s", "bare_per_s", "≥ 0.36", 0.36);
     t.ratio("Cost per particle-step at N = 10<sup>6</sup> against N = 10<sup>4</sup> (O(N))",
             b.find(full, kN6), b.find(full, kN4), full, kN6, full, kN4, false, "≤ 1.3",
             std::nullopt, 1.3);
@@ -138,6 +168,10 @@ std::vector<BenchTarget> bench_targets(const Bench& b) {
         t.ratio(fmt::format("Two OpenMP threads against one, N = {} (throughput)", pow10(n)),
                 b.find(threads, n, 2), b.find(threads, n, 1), threads, n, threads, n, true, "≥ 1.7",
                 1.7, std::nullopt, "bitwise identity of the two is tests/test_threads.cpp");
+    for (long long n : {kN5, kN6})
+        t.counter(fmt::format("Two OpenMP threads against one, N = {}, interleaved", pow10(n)),
+                  interleaved, n, "two_threads_to_one", "two_threads_per_s", "one_thread_per_s",
+                  "≥ 1.7", 1.7);
     {
         std::string others;
         for (long long n : {10LL, 100LL, 1000LL}) {

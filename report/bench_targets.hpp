@@ -29,7 +29,8 @@ struct BenchTarget {
 // The targets table. The families are those of bench/bench_step.cpp: Kernel/bare_rk4 (or
 // any family whose name contains "bare"), Step/full_physics, Step/full_physics_threads
 // (threads:1, threads:2), Step/all_pairs, Step/full_physics_shuffled, Step/dense,
-// Step/full_physics_ordered, Memory/full_physics, Output/trajectory_{double,float32},
+// Step/full_physics_ordered, Ratios/interleaved (ratios it measured itself, as counters),
+// Memory/full_physics, Output/trajectory_{double,float32},
 // GroupRun_table1/timing:0.
 std::vector<BenchTarget> bench_targets(const Bench& bench);
 

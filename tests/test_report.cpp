@@ -866,6 +866,10 @@ const char* kSyntheticBench = R"({
     {"name": "Output/trajectory_double/100000/real_time", "run_type": "iteration",
      "real_time": 40, "time_unit": "ms", "items_per_second": 2.5e7, "s_per_frame": 0.004,
      "bytes_per_frame": 2.0e6, "raw_bytes_per_frame": 3.2e6, "output_stride_steps": 5},
+    {"name": "Ratios/interleaved/100000/iterations:20/real_time", "run_type": "iteration",
+     "real_time": 90, "time_unit": "ms", "N": 100000, "bare_per_s": 1.2e8,
+     "one_thread_per_s": 3.0e7, "two_threads_per_s": 5.4e7, "one_thread_to_bare": 0.25,
+     "two_threads_to_one": 1.8},
     {"name": "GroupRun_table1/timing:0/real_time", "run_type": "iteration", "real_time": 800,
      "time_unit": "ms", "N": 8}
   ]})";
@@ -924,6 +928,17 @@ TEST(BenchTargets, RatiosAgainstTheirTargets) {
     EXPECT_EQ(th5.pass, std::optional<bool>(true));  // 1.82 >= 1.7
     const auto& th6 = target_named(t, "threads against one, N = 10<sup>6</sup>");
     EXPECT_EQ(th6.pass, std::optional<bool>(false));  // 1.5 < 1.7
+    // Ratios a benchmark measured itself, interleaved; a missing N says why.
+    const auto& bare_i = target_named(t, "against the bare kernel, interleaved");
+    EXPECT_DOUBLE_EQ(bare_i.value, 0.25);
+    EXPECT_EQ(bare_i.pass, std::optional<bool>(false));  // 0.25 < 0.36
+    EXPECT_NE(bare_i.measured.find("30 M/s ÷ 120 M/s"), std::string::npos) << bare_i.measured;
+    const auto& th5_i = target_named(t, "N = 10<sup>5</sup>, interleaved");
+    EXPECT_DOUBLE_EQ(th5_i.value, 1.8);
+    EXPECT_EQ(th5_i.pass, std::optional<bool>(true));
+    const auto& th6_i = target_named(t, "N = 10<sup>6</sup>, interleaved");
+    EXPECT_EQ(th6_i.measured, "not measured");
+    EXPECT_FALSE(th6_i.pass.has_value());
     const auto& ap = target_named(t, "All-pairs");
     EXPECT_NEAR(ap.value, 6.0e7 / 1.0e6, 1e-9);
     EXPECT_FALSE(ap.pass.has_value()) << "the issue sets no target for all pairs";
@@ -956,7 +971,7 @@ TEST(BenchTargets, CostFigureHasAFamilyPerLineAndTheBareKernelAsReference) {
          {": Step/full_physics: N", ": Step/full_physics_threads (2 threads): N",
           ": Step/all_pairs: N", "horizontal reference"})
         EXPECT_NE(f.data.find(block), std::string::npos) << block << "\n" << f.data;
-    for (const char* absent : {"Memory/", "Output/", "GroupRun", ": Step/dense"})
+    for (const char* absent : {"Memory/", "Output/", "GroupRun", "Ratios/", ": Step/dense"})
         EXPECT_EQ(f.data.find(absent), std::string::npos)
             << absent << " is not a line (one point, or not particle-steps)";
     EXPECT_NE(f.body.find("bare RK4 kernel at N = 100000"), std::string::npos) << f.body;
