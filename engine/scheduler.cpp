@@ -705,13 +705,13 @@ void ContactScheduler::finish_step(ParticleArrays& s) {
         L.touched.clear();
         L.paths.clear();
     }
-    // A particle above the contact level has left its patch of bed (spec 1.3).
+}
+
+void ContactScheduler::leave_patches(ParticleArrays& s, std::size_t first, std::size_t last) const {
     const double level = bed_.contact_level;
-    for_chunks(s.size(), [&](std::size_t first, std::size_t last) {
-        const double* __restrict y = s.y.data();
-        std::uint8_t* __restrict active = s.patch_active.data();
-        for (std::size_t i = first; i < last; ++i) active[i] = y[i] > level ? 0 : active[i];
-    });
+    const double* __restrict y = s.y.data();
+    std::uint8_t* __restrict active = s.patch_active.data();
+    for (std::size_t i = first; i < last; ++i) active[i] = y[i] > level ? 0 : active[i];
 }
 
 namespace {

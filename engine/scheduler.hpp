@@ -51,6 +51,10 @@ class ContactScheduler {
     // (x, y, u, v); x is left unwrapped for the boundary stage.
     void resolve(ParticleArrays& s, double t, double dt, std::vector<Event>& events);
 
+    // A particle above the contact level at the end of the step has left its patch of
+    // bed (spec 1.3); for the particles [first, last), in the engine's end-of-step pass.
+    void leave_patches(ParticleArrays& s, std::size_t first, std::size_t last) const;
+
     const ContactCounters& counters() const { return counters_; }
     // Wall time spent on bed contacts and on pair contacts (broad phase included).
     double bed_seconds() const { return bed_seconds_; }

@@ -75,41 +75,51 @@ void Engine::step(std::uint64_t step_index, bool counting) {
 
     t0 = Clock::now();
     stats_.on_events(events_, state_, counting);
-    apply_boundaries();
-    stats_.sample(state_, dt_, counting);
+    end_of_step(counting);  // the bed patches left, boundaries, statistics of the state
     times_.statistics += seconds_since(t0);
     if (nan_count_ > 0) diverged(t + dt_);
 }
 
-void Engine::apply_boundaries() {
-    // Periodic x (spec 1.5), and the count of non-finite states. Almost no particle
-    // crosses an end in a step: a vector pass counts the crossings and the non-finite
-    // states, and only a chunk with a crossing is walked again to wrap it.
+void Engine::end_of_step(bool counting) {
+    // Three stages, each its own function, over one chunk at a time: at N = 1e6 the
+    // arrays are far out of cache, and three passes would read y three times.
+    const std::size_t n = state_.size();
+    stats_.begin_sample(n, counting);
     std::atomic<std::size_t> bad{0};
-    for_chunks(state_.size(), [&](std::size_t first, std::size_t last) {
-        double *x = state_.x.data(), *origin = state_.patch_origin.data();
-        const double *y = state_.y.data(), *u = state_.u.data(), *v = state_.v.data();
-        std::int64_t* wraps = state_.wraps.data();
-        const double length = periodic_.length;
-        const bool periodic = periodic_.enabled;
-        // Counted in doubles: GCC 12 does not vectorise an integer sum here.
-        double lost = 0.0, outside = 0.0;
-#pragma omp simd reduction(+ : lost, outside)
-        for (std::size_t i = first; i < last; ++i) {
-            const double sum = x[i] + y[i] + u[i] + v[i];
-            lost += sum - sum == 0.0 ? 0.0 : 1.0;  // inf or NaN somewhere
-            outside += periodic && !(x[i] >= 0.0 && x[i] < length) ? 1.0 : 0.0;
-        }
-        if (outside > 0.0)
-            for (std::size_t i = first; i < last; ++i)
-                if (!(x[i] >= 0.0 && x[i] < length)) {
-                    const long long crossed = periodic_.wrap(x[i]);
-                    wraps[i] += crossed;
-                    origin[i] -= double(crossed) * length;
-                }
-        bad += std::size_t(lost);
+    for_chunks(n, [&](std::size_t first, std::size_t last) {
+        scheduler_.leave_patches(state_, first, last);  // bed (spec 1.3)
+        bad += apply_boundaries(first, last);           // periodic x (spec 1.5)
+        stats_.sample_chunk(state_, first, last);       // statistics (spec 1.6)
     });
     nan_count_ += bad.load();
+    stats_.end_sample(n, dt_);
+}
+
+std::size_t Engine::apply_boundaries(std::size_t first, std::size_t last) {
+    // Periodic x (spec 1.5); returns the count of non-finite states. Almost no particle
+    // crosses an end in a step: a vector pass counts the crossings and the non-finite
+    // states, and only a chunk with a crossing is walked again to wrap it.
+    double *x = state_.x.data(), *origin = state_.patch_origin.data();
+    const double *y = state_.y.data(), *u = state_.u.data(), *v = state_.v.data();
+    std::int64_t* wraps = state_.wraps.data();
+    const double length = periodic_.length;
+    const bool periodic = periodic_.enabled;
+    // Counted in doubles: GCC 12 does not vectorise an integer sum here.
+    double lost = 0.0, outside = 0.0;
+#pragma omp simd reduction(+ : lost, outside)
+    for (std::size_t i = first; i < last; ++i) {
+        const double sum = x[i] + y[i] + u[i] + v[i];
+        lost += sum - sum == 0.0 ? 0.0 : 1.0;  // inf or NaN somewhere
+        outside += periodic && !(x[i] >= 0.0 && x[i] < length) ? 1.0 : 0.0;
+    }
+    if (outside > 0.0)
+        for (std::size_t i = first; i < last; ++i)
+            if (!(x[i] >= 0.0 && x[i] < length)) {
+                const long long crossed = periodic_.wrap(x[i]);
+                wraps[i] += crossed;
+                origin[i] -= double(crossed) * length;
+            }
+    return std::size_t(lost);
 }
 
 void Engine::diverged(double t) const {

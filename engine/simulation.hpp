@@ -56,7 +56,9 @@ class Engine {
     double dt() const { return dt_; }
 
   private:
-    void apply_boundaries();
+    // The end-of-step pass: each chunk of particles once, while it is in cache.
+    void end_of_step(bool counting);
+    std::size_t apply_boundaries(std::size_t first, std::size_t last);
     [[noreturn]] void diverged(double t) const;
 
     const Scene& scene_;

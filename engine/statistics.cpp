@@ -140,49 +140,53 @@ void Statistics::on_events(const std::vector<Event>& events, const ParticleArray
     }
 }
 
-void Statistics::sample(const ParticleArrays& s, double dt, bool counting) {
+void Statistics::begin_sample(std::size_t n, bool counting) {
     counting_ = counting;
-    const std::size_t n = s.size();
-    // Summed chunk by chunk, then the chunks in order: the same bits on any thread count.
     const std::size_t count = chunks(n);
     if (counting && partials_.size() < count) {
         partials_.resize(count);
         for (auto& part : partials_)
             part.occupancy.assign(bins_, 0.0), part.sum_u.assign(bins_, 0.0);
     }
+}
+
+void Statistics::sample_chunk(const ParticleArrays& s, std::size_t first, std::size_t last) {
     const double width = bin_width_;
     const std::size_t bins = bins_;
-    for_chunks(n, [&](std::size_t first, std::size_t last) {
-        const double* __restrict y = s.y.data();
-        const double* __restrict u = s.u.data();
-        const std::uint8_t* __restrict resting = s.resting.data();
-        double* __restrict peak = hop_peak_.data();
-        for (std::size_t i = first; i < last; ++i) peak[i] = std::max(peak[i], y[i]);
-        if (!counting) return;
-        SamplePartial& part = partials_[first / kChunk];
-        double* __restrict occupancy = part.occupancy.data();
-        double* __restrict sum_u_bin = part.sum_u.data();
-        std::fill(part.occupancy.begin(), part.occupancy.end(), 0.0);
-        std::fill(part.sum_u.begin(), part.sum_u.end(), 0.0);
-        double samples = 0, sum_u = 0, overflow = 0;
-        for (std::size_t i = first; i < last; ++i) {
-            if (resting[i]) continue;
-            const double ui = u[i], yi = y[i];
-            sum_u += ui;
-            samples += 1.0;
-            const std::size_t k = yi < 0.0 ? 0 : std::size_t(yi / width);  // as bin_of
-            if (!(yi < 0.0) && !(k < bins)) {
-                overflow += 1.0;
-                continue;
-            }
-            occupancy[k] += 1.0;
-            sum_u_bin[k] += ui;
+    const double* __restrict y = s.y.data();
+    const double* __restrict u = s.u.data();
+    const std::uint8_t* __restrict resting = s.resting.data();
+    double* __restrict peak = hop_peak_.data();
+    for (std::size_t i = first; i < last; ++i) peak[i] = std::max(peak[i], y[i]);
+    if (!counting_) return;
+    SamplePartial& part = partials_[first / kChunk];
+    double* __restrict occupancy = part.occupancy.data();
+    double* __restrict sum_u_bin = part.sum_u.data();
+    std::fill(part.occupancy.begin(), part.occupancy.end(), 0.0);
+    std::fill(part.sum_u.begin(), part.sum_u.end(), 0.0);
+    double samples = 0, sum_u = 0, overflow = 0;
+    for (std::size_t i = first; i < last; ++i) {
+        if (resting[i]) continue;
+        const double ui = u[i], yi = y[i];
+        sum_u += ui;
+        samples += 1.0;
+        const std::size_t k = yi < 0.0 ? 0 : std::size_t(yi / width);  // as bin_of
+        if (!(yi < 0.0) && !(k < bins)) {
+            overflow += 1.0;
+            continue;
         }
-        part.samples = samples;
-        part.sum_u_all = sum_u;
-        part.overflow = overflow;
-    });
-    if (!counting) return;
+        occupancy[k] += 1.0;
+        sum_u_bin[k] += ui;
+    }
+    part.samples = samples;
+    part.sum_u_all = sum_u;
+    part.overflow = overflow;
+}
+
+void Statistics::end_sample(std::size_t n, double dt) {
+    if (!counting_) return;
+    // The chunks' sums in chunk order: the same bits on any thread count.
+    const std::size_t count = chunks(n), bins = bins_;
     block_.duration += dt;
     double sum_u = 0;
     for (std::size_t c = 0; c < count; ++c) {

@@ -58,8 +58,12 @@ class Statistics {
 
     // Hop bookkeeping and collision bins, from this step's events (before x is wrapped).
     void on_events(const std::vector<Event>& events, const ParticleArrays& s, bool counting);
-    // Samples the state at the end of a step.
-    void sample(const ParticleArrays& s, double dt, bool counting);
+    // Samples the state at the end of a step: begin_sample, then sample_chunk over every
+    // chunk of particles (the engine calls it in its one end-of-step pass over each chunk,
+    // in any order, on any thread), then end_sample adds the chunks' sums in chunk order.
+    void begin_sample(std::size_t n, bool counting);
+    void sample_chunk(const ParticleArrays& s, std::size_t first, std::size_t last);
+    void end_sample(std::size_t n, double dt);
     // Closes the block; returns whether the run has converged.
     bool end_block();
 
@@ -91,7 +95,7 @@ class Statistics {
     std::vector<double> hop_t0_, hop_x0_, hop_peak_;
     std::vector<std::uint8_t> hop_open_, sequence_open_;
     std::vector<std::uint32_t> sequence_hops_;
-    // Per chunk of particles, one step's sums (see sample()).
+    // Per chunk of particles, one step's sums (see sample_chunk()).
     struct SamplePartial {
         std::vector<double> occupancy, sum_u;
         double samples = 0, sum_u_all = 0, overflow = 0;
