@@ -13,9 +13,11 @@ namespace bedload::report {
 
 namespace {
 
-// A gnuplot data file of indexed blocks (separated by two blank lines).
+// A gnuplot data file of indexed blocks (separated by two blank lines), headed by its figure's
+// title.
 class DataFile {
   public:
+    explicit DataFile(const std::string& title) { comment(title); }
     void comment(const std::string& c) { text_ += "# " + c + "\n"; }
     int block(const std::string& what) {
         if (blocks_ > 0) text_ += "\n\n";
@@ -92,6 +94,19 @@ std::vector<std::string> sources_of(std::initializer_list<const RunData*> runs) 
     return out;
 }
 
+// What every plot writer starts with: the figure's file stem, one-line title, size (px at 96 dpi)
+// and inputs, from which FigureSet::render writes the script's header and terminals.
+Figure new_figure(std::string name, std::string title, int width, int height,
+                  std::vector<std::string> sources) {
+    Figure f;
+    f.name = std::move(name);
+    f.title = std::move(title);
+    f.width = width;
+    f.height = height;
+    f.sources = std::move(sources);
+    return f;
+}
+
 // An empty frame saying why: gnuplot refuses a plot whose points are all undefined.
 std::string empty_panel(const std::string& why) {
     return fmt::format(
@@ -139,16 +154,12 @@ double log_law_over_ustar(const Scene& s, double y_over_d) {
 }
 
 Figure plot_existence(const RunData* single, const RunData* group) {
-    Figure f;
-    f.name = "fig7_existence_pdf";
-    f.title =
-        "Existence probability density of the particle centre against y/d (cf. the paper's fig. 7)";
-    f.width = 560;
-    f.height = 540;
-    f.sources = sources_of({single, group});
+    Figure f = new_figure(
+        "fig7_existence_pdf",
+        "Existence probability density of the particle centre against y/d (cf. the paper's fig. 7)",
+        560, 540, sources_of({single, group}));
     const double ymax = profile_top(single, group);
-    DataFile df;
-    df.comment(f.title);
+    DataFile df(f.title);
     df.comment("p integrates to 1 over y/d; se is the block-to-block standard error of the mean.");
     const int main =
         df.block("columns: y/d, p_single, se_single, p_group, se_group (NaN: not available)");
@@ -192,20 +203,17 @@ Figure plot_existence(const RunData* single, const RunData* group) {
 }
 
 Figure plot_velocity(const RunData* single, const RunData* group, const InflectionFit* fit) {
-    Figure f;
-    f.name = "fig8_velocity";
-    f.title = "Mean streamwise particle velocity u/u* against y/d (cf. the paper's fig. 8)";
-    f.width = 560;
-    f.height = 540;
-    f.sources = sources_of({single, group});
+    Figure f =
+        new_figure("fig8_velocity",
+                   "Mean streamwise particle velocity u/u* against y/d (cf. the paper's fig. 8)",
+                   560, 540, sources_of({single, group}));
     const double ymax = profile_top(single, group);
     const Profile* ps = single ? &single->stats : nullptr;
     const Profile* pg = group ? &group->stats : nullptr;
     const Scene* scene = group && group->scene     ? &*group->scene
                          : single && single->scene ? &*single->scene
                                                    : nullptr;
-    DataFile df;
-    df.comment(f.title);
+    DataFile df(f.title);
     df.comment("u/u* per height bin (NaN where a bin is empty); se is the block standard error.");
     df.comment(
         "U_fluid/u* is the log law the particles feel (spec 1.1), from the run's effective scene.");
@@ -276,12 +284,10 @@ Figure plot_velocity(const RunData* single, const RunData* group, const Inflecti
 }
 
 Figure plot_mechanism(const RunData& group) {
-    Figure f;
-    f.name = "mechanism_collisions";
-    f.title = "Collision frequency and collisional upward momentum flux against height (group run)";
-    f.width = 680;
-    f.height = 400;
-    f.sources = sources_of({&group});
+    Figure f = new_figure(
+        "mechanism_collisions",
+        "Collision frequency and collisional upward momentum flux against height (group run)", 680,
+        400, sources_of({&group}));
     const double ymax = profile_top(&group, nullptr);
     double cmax = 0, mmax = 0;
     for (double c : group.collision_rate)
@@ -292,8 +298,7 @@ Figure plot_mechanism(const RunData& group) {
     const bool micro = mmax * 1e3 < 1.0;
     const double scale = micro ? 1e6 : 1e3;
     const char* unit = micro ? "µN m^{-1}" : "mN m^{-1}";
-    DataFile df;
-    df.comment(f.title);
+    DataFile df(f.title);
     df.comment(
         "collision_rate: collisions per second per metre of bed, by contact height [1/(s m)]");
     df.comment(
@@ -327,14 +332,11 @@ Figure plot_mechanism(const RunData& group) {
 }
 
 Figure plot_hops(const RunData* single, const RunData* group) {
-    Figure f;
-    f.name = "hops_histograms";
-    f.title = "Hop statistics: distributions of hop height, length, duration and hops per sequence";
-    f.width = 680;
-    f.height = 520;
-    f.sources = sources_of({single, group});
-    DataFile df;
-    df.comment(f.title);
+    Figure f = new_figure(
+        "hops_histograms",
+        "Hop statistics: distributions of hop height, length, duration and hops per sequence", 680,
+        520, sources_of({single, group}));
+    DataFile df(f.title);
     df.comment("Densities (integrate to 1 over each variable); the top 0.5 % of the range is cut.");
     struct Panel {
         const char* what;
@@ -384,14 +386,10 @@ Figure plot_hops(const RunData* single, const RunData* group) {
 }
 
 Figure plot_comparisons(const RunData* single, const RunData* group) {
-    Figure f;
-    f.name = "published_comparisons";
-    f.title =
-        "Transport rate against Meyer-Peter & Mueller (1948), mean particle velocity against "
-        "Fernandez Luque & van Beek (1976)";
-    f.width = 680;
-    f.height = 380;
-    f.sources = sources_of({single, group});
+    Figure f = new_figure("published_comparisons",
+                          "Transport rate against Meyer-Peter & Mueller (1948), mean particle "
+                          "velocity against Fernandez Luque & van Beek (1976)",
+                          680, 380, sources_of({single, group}));
     const RunData* ref = group ? group : single;
     const Scene scene = ref && ref->scene ? *ref->scene : Scene{};
     const double s = scene.sediment.specific_gravity, d = scene.sediment.diameter;
@@ -399,8 +397,7 @@ Figure plot_comparisons(const RunData* single, const RunData* group) {
     const double ustar = scene.flow.u_star;
     const double tau = ref ? ref->run("tau_star") : kNaN;
     const double usc = critical_u_star(0.05, s, d);
-    DataFile df;
-    df.comment(f.title);
+    DataFile df(f.title);
     df.comment(
         fmt::format("s = {}, d = {} m, u* = {} m/s, tau* (count) = {}; q* = q / sqrt((s-1) g d^3)",
                     s, d, ustar, tau));
@@ -453,14 +450,10 @@ Figure plot_comparisons(const RunData* single, const RunData* group) {
 }
 
 Figure plot_convergence(const RunData* single, const RunData* group) {
-    Figure f;
-    f.name = "convergence_blocks";
-    f.title = "Block-by-block statistics: mean particle velocity and transport rate";
-    f.width = 680;
-    f.height = 340;
-    f.sources = sources_of({single, group});
-    DataFile df;
-    df.comment(f.title);
+    Figure f = new_figure("convergence_blocks",
+                          "Block-by-block statistics: mean particle velocity and transport rate",
+                          680, 340, sources_of({single, group}));
+    DataFile df(f.title);
     const int bs = df.block("single: block, mean u/u*");
     const double us = single && single->scene ? single->scene->flow.u_star : kNaN;
     const double ug = group && group->scene ? group->scene->flow.u_star : kNaN;
@@ -527,19 +520,18 @@ std::string sweep_symbol(const std::string& key) {
 }
 
 Figure plot_sensitivity(const Sweep& sweep, const RunData* baseline, bool pdf) {
-    Figure f;
-    f.name = pdf ? "sensitivity_existence_pdf" : "sensitivity_velocity";
-    f.title = pdf ? "Sensitivity of the existence pdf (fig. 7) to each assumed value"
-                  : "Sensitivity of the mean velocity profile (fig. 8) to each assumed value";
     const int cols = std::min<int>(3, std::max<int>(1, int(sweep.keys.size())));
     const int rows = (int(sweep.keys.size()) + cols - 1) / cols;
-    f.width = 680;
-    f.height = std::max(300, 280 * rows);
-    if (baseline) f.sources.push_back(fmt::format("{} (baseline)", baseline->path));
+    std::vector<std::string> sources;
+    if (baseline) sources.push_back(fmt::format("{} (baseline)", baseline->path));
     for (const auto& e : sweep.entries)
-        f.sources.push_back(fmt::format("{} ({} = {})", e.run.path, e.key, e.value));
-    DataFile df;
-    df.comment(f.title);
+        sources.push_back(fmt::format("{} ({} = {})", e.run.path, e.key, e.value));
+    Figure f =
+        new_figure(pdf ? "sensitivity_existence_pdf" : "sensitivity_velocity",
+                   pdf ? "Sensitivity of the existence pdf (fig. 7) to each assumed value"
+                       : "Sensitivity of the mean velocity profile (fig. 8) to each assumed value",
+                   680, std::max(300, 280 * rows), std::move(sources));
+    DataFile df(f.title);
     df.comment(pdf ? "Each block: y/d, p (group run of that sweep point)"
                    : "Each block: y/d, u/u* (group run of that sweep point)");
     df.comment(fmt::format("Velocities only where p >= {:g}: sparser bins are noise.", kSparse));
@@ -606,17 +598,13 @@ Figure plot_sensitivity(const Sweep& sweep, const RunData* baseline, bool pdf) {
 }
 
 Figure plot_pareto(const Study& study) {
-    Figure f;
-    f.name = "accuracy_vs_cost";
-    f.title = "Accuracy against cost: error against wall time per simulated second";
     const std::size_t panels = std::min<std::size_t>(4, study.metrics.size());
     const int cols = panels > 1 ? 2 : 1;
     const int rows = int((panels + 1) / 2);
-    f.width = 680;
-    f.height = panels > 1 ? 300 * rows : 440;
-    f.sources.push_back((study.dir / "accuracy.json").string());
-    DataFile df;
-    df.comment(f.title);
+    Figure f = new_figure(
+        "accuracy_vs_cost", "Accuracy against cost: error against wall time per simulated second",
+        680, panels > 1 ? 300 * rows : 440, {(study.dir / "accuracy.json").string()});
+    DataFile df(f.title);
     // Series: one per (integrator, contact timing), points ordered by dt.
     std::map<std::string, std::vector<const StudyRow*>> series;
     for (const auto& r : study.rows) series[r.integrator + ", " + r.contact_timing].push_back(&r);
@@ -706,14 +694,10 @@ Figure plot_pareto(const Study& study) {
 // ordered timing, the unsorted start, dense, all pairs, each thread count), and the bare
 // kernel as a horizontal reference at its reference N, its own points beside it.
 Figure plot_cost_vs_n(const Bench& bench) {
-    Figure f;
-    f.name = "cost_vs_n";
-    f.title = "Cost per particle-step against the number of particles (Google Benchmark)";
-    f.width = 680;
-    f.height = 460;
-    f.sources.push_back(bench.file.string());
-    DataFile df;
-    df.comment(f.title);
+    Figure f = new_figure(
+        "cost_vs_n", "Cost per particle-step against the number of particles (Google Benchmark)",
+        680, 460, {bench.file.string()});
+    DataFile df(f.title);
     const std::string bare = bare_family(bench);
     std::map<std::string, std::vector<const BenchRow*>> fam;
     for (const auto& r : bench.rows)
