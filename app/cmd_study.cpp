@@ -2,11 +2,11 @@
 // bedload study hardcases DIR [--long] [--case NAME]... -o CHECKS.json
 #include <fmt/format.h>
 
-#include <filesystem>
-#include <fstream>
+#include <algorithm>
 
 #include "app/commands.hpp"
 #include "app/hard_cases.hpp"
+#include "app/json_file.hpp"
 #include "app/study.hpp"
 
 namespace bedload::app {
@@ -23,20 +23,6 @@ struct HardCaseOptions {
     bool long_version = false;
     std::vector<std::string> only;
 };
-
-void write_atomically(const std::string& path, const std::string& body) {
-    namespace fs = std::filesystem;
-    const fs::path parent = fs::path(path).parent_path();
-    std::error_code ec;
-    if (!parent.empty()) fs::create_directories(parent, ec);
-    const std::string part = path + ".part";
-    {
-        std::ofstream out(part, std::ios::binary);
-        out << body;
-        if (!out) throw InputError(fmt::format("{}: cannot write", part));
-    }
-    fs::rename(part, path);
-}
 
 }  // namespace
 

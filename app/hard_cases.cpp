@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "app/json_file.hpp"
 #include "app/strict_yaml.hpp"
 #include "app/study.hpp"
 #include "engine/physics.hpp"
@@ -269,7 +270,7 @@ std::string checks_json(const std::vector<CheckResult>& checks) {
         if (!c.note.empty()) j["note"] = c.note;
         list.push_back(j);
     }
-    return list.dump(2) + "\n";
+    return json_text(list);
 }
 
 }  // namespace bedload::app

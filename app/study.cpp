@@ -15,6 +15,7 @@
 #include <sstream>
 #include <thread>
 
+#include "app/json_file.hpp"
 #include "app/strict_yaml.hpp"
 #include "engine/physics.hpp"
 #include "engine/rng.hpp"
@@ -792,18 +793,11 @@ std::string write_study(const StudyResult& res, const std::string& dir) {
     }
 
     auto write = [&](const std::string& name, const std::string& body) {
-        const fs::path path = fs::path(dir) / name;
-        const fs::path part = path.string() + ".part";
-        {
-            std::ofstream out(part, std::ios::binary);
-            out << body;
-            if (!out) throw InputError(fmt::format("{}: cannot write", part.string()));
-        }
-        fs::rename(part, path);
+        write_atomically((fs::path(dir) / name).string(), body);
     };
-    write("accuracy.json", rows.dump(2) + "\n");
+    write("accuracy.json", json_text(rows));
     write("accuracy.csv", csv.str());
-    write("summary.json", sum.dump(2) + "\n");
+    write("summary.json", json_text(sum));
     return text.str();
 }
 
