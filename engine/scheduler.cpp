@@ -42,6 +42,11 @@ void prefetch_particle(const ParticleArrays& s, std::uint32_t i) {
     prefetch(s.patch_active.data() + i);
     prefetch(s.resting.data() + i);
 }
+// The largest x a chord from x_start to x_end can touch another particle at: the
+// sweep's reach ahead of a sorted place (the vector pass and its fallback share it).
+[[gnu::always_inline]] inline double reach_ahead(double x_start, double x_end, double reach) {
+    return std::max(x_start, x_end) + reach;
+}
 // How far ahead of the particle being handled its successors are prefetched.
 constexpr std::size_t kPrefetchAhead = 6;
 }  // namespace
@@ -479,7 +484,7 @@ void ContactScheduler::find_pair_candidates(const ParticleArrays& s) {
                 };
                 const auto limit = [&](std::size_t k) {
                     const std::uint32_t i = order[k];
-                    return resting[i] ? -inf : std::max(keys[k], xe[i]) + reach;
+                    return resting[i] ? -inf : reach_ahead(keys[k], xe[i], reach);
                 };
                 if (broad_.sweeps_all(window)) {
                     broad_.sweep_pairs(first, last, window, limit, pair);
@@ -497,7 +502,7 @@ void ContactScheduler::find_pair_candidates(const ParticleArrays& s) {
                 const double reach_c = reach;
 #pragma omp simd
                 for (std::size_t c = 0; c < width; ++c)
-                    hi[c] = std::max(place_key[c], xe[place_order[c]]) + reach_c;
+                    hi[c] = reach_ahead(place_key[c], xe[place_order[c]], reach_c);
                 // Resting particles sweep no one (and are skipped as partners).
                 std::size_t count = 0;
                 const std::size_t inner = std::min(last, s.size() - 1);
@@ -568,7 +573,7 @@ bool ContactScheduler::gap_before(const ParticleArrays& s, std::size_t place, do
     const bool domain_end = broad_.scan_back(place, [&](std::size_t m, double offset) {
         if (keys[m] + offset < keys[place] - window) return !(gap = true);
         const std::uint32_t i = order[m];
-        return s.resting[i] || std::max(keys[m], s.x_end[i]) + offset + reach < keys[place];
+        return s.resting[i] || reach_ahead(keys[m], s.x_end[i], reach) + offset < keys[place];
     });
     return domain_end || gap;
 }
@@ -639,9 +644,22 @@ void ContactScheduler::undo_lanes(ParticleArrays& s) {
     }
 }
 
+std::uint64_t ContactScheduler::contact_budget(std::size_t n) const {
+    return std::uint64_t(scene_.numerics.max_contacts_per_particle) *
+           std::uint64_t(std::max<std::size_t>(n, 1));
+}
+
+void ContactScheduler::check_contact_budget(std::uint64_t processed, std::size_t n) const {
+    const std::uint64_t budget = contact_budget(n);
+    if (processed > budget)
+        throw std::runtime_error(fmt::format(
+            "more than {} contacts in the step at t = {:.6g} s ({} per particle); reduce "
+            "numerics.dt or raise numerics.max_contacts_per_particle",
+            budget, t0_, scene_.numerics.max_contacts_per_particle));
+}
+
 void ContactScheduler::run_lane(Lane& L, ParticleArrays& s) {
-    const std::uint64_t budget = std::uint64_t(scene_.numerics.max_contacts_per_particle) *
-                                 std::uint64_t(std::max<std::size_t>(s.size(), 1));
+    const std::uint64_t budget = contact_budget(s.size());
     HeapKey key;
     while (L.pop(key)) {
         // A contact reads a dozen arrays of each particle at random places: start loading
@@ -670,11 +688,8 @@ void ContactScheduler::run_lane(Lane& L, ParticleArrays& s) {
             if (s.resting[c.i] || s.resting[c.j]) continue;
             apply_pair(L, s, c, key);
         }
-        if (++L.processed > budget)
-            throw std::runtime_error(fmt::format(
-                "more than {} contacts in the step at t = {:.6g} s ({} per particle); reduce "
-                "numerics.dt or raise numerics.max_contacts_per_particle",
-                budget, t0_, scene_.numerics.max_contacts_per_particle));
+        // The whole step's budget: lanes add theirs up after the merge (resolve).
+        if (++L.processed > budget) check_contact_budget(L.processed, s.size());
         // Excursions only grow within a step, so earlier queries stay valid.
         for (std::uint32_t k : {c.i, c.j})
             L.max_excursion =
@@ -841,6 +856,9 @@ void ContactScheduler::resolve(ParticleArrays& s, double t, double dt, std::vect
         processed += lanes_[l].processed;
         max_excursion_ = std::max(max_excursion_, lanes_[l].max_excursion);
     }
+    // Lanes found the one lane's contacts, so their sum is its count: the step fails on
+    // any thread count, or on none.
+    check_contact_budget(processed, n);
     counters_.max_events_in_step = std::max(counters_.max_events_in_step, processed);
     (pairs_on_ ? pair_seconds_ : bed_seconds_) += seconds_since(t_start);
     finish_step(s);

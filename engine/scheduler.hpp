@@ -179,6 +179,9 @@ class ContactScheduler {
     void apply_pair(Lane& L, ParticleArrays& s, const Candidate& c, const HeapKey& key);
     // The contacts of lane L in time order.
     void run_lane(Lane& L, ParticleArrays& s);
+    // numerics.max_contacts_per_particle times n, for the whole step; throws past it.
+    std::uint64_t contact_budget(std::size_t n) const;
+    void check_contact_budget(std::uint64_t processed, std::size_t n) const;
     bool in_lane(const Lane& L, std::uint32_t place) const {
         return L.first_place <= L.last_place ? place >= L.first_place && place < L.last_place
                                              : place >= L.first_place || place < L.last_place;
