@@ -15,6 +15,7 @@
 
 #include "engine/boundaries.hpp"
 #include "engine/parallel.hpp"
+#include "engine/prefetch.hpp"
 
 namespace bedload {
 
@@ -201,13 +202,13 @@ class BroadPhase {
     }
     // Prefetch hints for the contact loop: i's place, then the order and keys around it.
     void prefetch_place(std::uint32_t i) const {
-        if (i < place_.size()) __builtin_prefetch(&place_[i]);
+        if (i < place_.size()) prefetch(&place_[i]);
     }
     void prefetch_near(std::uint32_t i) const {
         if (i >= place_.size()) return;
         const std::size_t k = place_[i];
-        __builtin_prefetch(&keys_[k]);
-        __builtin_prefetch(&order_[k]);
+        prefetch(&keys_[k]);
+        prefetch(&order_[k]);
     }
     const std::vector<double>& keys() const { return keys_; }
     bool all_pairs() const { return all_pairs_; }

@@ -21,15 +21,6 @@ constexpr std::uint32_t kMaxBedContactsPerStep = 16;
 std::uint64_t pair_key(std::uint32_t i, std::uint32_t j) {
     return (std::uint64_t(std::min(i, j)) << 32) | std::max(i, j);
 }
-// A prefetch the optimiser keeps: GCC 12's dead-code pass drops __builtin_prefetch calls
-// when a function holds more than a few of them.
-inline void prefetch(const void* p) {
-#if defined(__x86_64__)
-    asm volatile("prefetcht0 %0" : : "m"(*static_cast<const char*>(p)));
-#else
-    __builtin_prefetch(p);
-#endif
-}
 // Brings particle i's fields towards the cache: a contact reads a dozen arrays at one
 // index, and without this each is a separate miss (the bed stage at N >= 1e5).
 void prefetch_particle(const ParticleArrays& s, std::uint32_t i) {

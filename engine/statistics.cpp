@@ -5,6 +5,7 @@
 
 #include "engine/parallel.hpp"
 #include "engine/physics.hpp"
+#include "engine/prefetch.hpp"
 
 namespace bedload {
 
@@ -82,7 +83,21 @@ int Statistics::bin_of(double y) const {
 void Statistics::on_events(const std::vector<Event>& events, const ParticleArrays& s,
                            bool counting) {
     counting_ = counting;
-    for (const Event& ev : events) {
+    // The events' particles are scattered: request their hop fields a few events ahead.
+    constexpr std::size_t kAhead = 8;
+    const auto request = [&](std::size_t i) {
+        prefetch(&s.wraps[i]);
+        prefetch(&hop_open_[i]);
+        prefetch(&hop_t0_[i]);
+        prefetch(&hop_x0_[i]);
+        prefetch(&hop_peak_[i]);
+        prefetch(&sequence_open_[i]);
+        prefetch(&sequence_hops_[i]);
+    };
+    for (std::size_t e = 0; e < std::min(kAhead, events.size()); ++e) request(events[e].i);
+    for (std::size_t e = 0; e < events.size(); ++e) {
+        if (e + kAhead < events.size()) request(events[e + kAhead].i);
+        const Event& ev = events[e];
         const auto i = std::size_t(ev.i);
         const double x_unwrapped = ev.x + length_ * double(s.wraps[i]);
         switch (ev.kind) {
