@@ -655,7 +655,8 @@ void register_all() {
     const Variant dense{"dense", CollisionTiming::paper, true};
     for (int n : {100, 1000, 10000, 100000, 1000000}) step(dense, n);
 
-    for (const auto& [n, iterations] : {std::pair{10000, 200}, {100000, 20}, {1000000, 4}})
+    for (const auto& [n, iterations] :
+         {std::pair{10000, 200}, {20000, 100}, {40000, 50}, {100000, 20}, {1000000, 4}})
         benchmark::RegisterBenchmark("Ratios/interleaved", InterleavedRatios)
             ->Arg(n)
             ->Iterations(iterations)

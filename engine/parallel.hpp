@@ -29,8 +29,10 @@ inline int thread_id() {
 
 // Particles per chunk of parallel work (a multiple of the vector width).
 inline constexpr std::size_t kChunk = 4096;
-// Below this many particles a stage runs on one thread: forking costs more than it saves.
-inline constexpr std::size_t kParallelMin = 2 * kChunk;
+// Below this many particles a stage runs on one thread. With 2 or 3 chunks one thread
+// gets twice the other's work, and the step's serial parts weigh more: at N = 1e4 two
+// threads ran at 0.88-0.93 of one (Ratios/interleaved, three runs), at 2e4 at 1.10-1.14.
+inline constexpr std::size_t kParallelMin = 4 * kChunk;
 
 inline std::size_t chunks(std::size_t n) {
     return (n + kChunk - 1) / kChunk;

@@ -60,7 +60,7 @@ class BroadPhaseOrder : public ::testing::TestWithParam<int> {};
 TEST_P(BroadPhaseOrder, IsTheOneOrderByXAndIndexStepAfterStep) {
     const ThreadCount threads(GetParam());
     // Several chunks and a ragged last one; ties in x; a periodic domain of length L.
-    const std::size_t n = 3 * kChunk + 1234;
+    const std::size_t n = kParallelMin + kChunk + 1234;  // parallel chunks, seams to repair
     const double length = double(n);
     PeriodicX periodic;
     periodic.enabled = true;

@@ -52,7 +52,7 @@ TEST(Kernels, EveryParticleOfAFullChunkTakesTheSamePath) {
 #ifdef _OPENMP
 TEST(Kernels, TheStepDoesNotDependOnTheThreadCount) {
     Scene scene;
-    const std::size_t n = 3 * kChunk + 77;
+    const std::size_t n = kParallelMin + 77;  // parallel, with a short last chunk
     const int threads = omp_get_max_threads();
     omp_set_num_threads(1);
     const ParticleArrays one = step_copies(scene, n);
