@@ -32,6 +32,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -386,9 +387,16 @@ void InterleavedRatios(benchmark::State& state) {
     BareKernel bare(n);
     const int two = std::min(2, cores());
     double seconds[3] = {0, 0, 0};  // bare kernel, engine on one thread, engine on two
+    // The engine's own stage timers, on one thread and on two: where the speed-up is lost.
+    const auto stages = [&e] {
+        return std::array<double, 4>{e.times().forces_integration, e.contacts().bed_seconds(),
+                                     e.contacts().pair_seconds(), e.times().statistics};
+    };
+    std::array<double, 4> stage_seconds[3] = {};
     for (auto _ : state) {
         for (int mode = 0; mode < 3; ++mode) {
             const Threads scope(mode == 2 ? two : 1);
+            const std::array<double, 4> before = stages();
             const auto t0 = Clock::now();
             for (int k = 0; k < kInterleavedBlock; ++k) {
                 if (mode == 0) {
@@ -400,6 +408,8 @@ void InterleavedRatios(benchmark::State& state) {
                 }
             }
             seconds[mode] += seconds_since(t0);
+            const std::array<double, 4> after = stages();
+            for (std::size_t k = 0; k < 4; ++k) stage_seconds[mode][k] += after[k] - before[k];
         }
     }
     const double steps = double(state.iterations()) * kInterleavedBlock * n;
@@ -410,6 +420,20 @@ void InterleavedRatios(benchmark::State& state) {
     state.counters["two_threads_per_s"] = steps / seconds[2];
     state.counters["one_thread_to_bare"] = seconds[0] / seconds[1];
     state.counters["two_threads_to_one"] = seconds[1] / seconds[2];
+    // Per stage: its share of the one-thread step, and its own two-thread speed-up.
+    const char* names[4] = {"kernel", "bed", "pairs", "statistics"};
+    for (std::size_t k = 0; k < 4; ++k) {
+        state.counters[fmt::format("share_{}", names[k])] = stage_seconds[1][k] / seconds[1];
+        state.counters[fmt::format("speedup_{}", names[k])] =
+            stage_seconds[1][k] / stage_seconds[2][k];
+    }
+    const auto rest = [&](int mode) {
+        double timed = 0;
+        for (double t : stage_seconds[mode]) timed += t;
+        return seconds[mode] - timed;
+    };
+    state.counters["share_rest"] = rest(1) / seconds[1];
+    state.counters["speedup_rest"] = rest(1) / rest(2);
 }
 
 // ---- Memory: resident bytes per particle of an engine, after its spin-up and its steps.

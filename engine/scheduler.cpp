@@ -113,7 +113,6 @@ void ContactScheduler::reserve(std::size_t n) {
     lanes_.resize(threads);
     lanes_[0].reserve(dense_mode_ ? n + contacts : contacts, contacts);
     for (std::size_t l = 1; l < threads; ++l) lanes_[l].reserve(contacts, contacts);
-    initial_.reserve(2 * contacts);
     found_.resize(std::size_t(max_threads()));
     for (auto& found : found_) found.reserve(contacts);
     scratch_.resize(std::size_t(max_threads()));
@@ -525,27 +524,21 @@ void ContactScheduler::find_pair_candidates(const ParticleArrays& s) {
         });
 }
 
-void ContactScheduler::distribute_candidates() {
-    for (std::size_t l = 0; l < active_lanes_; ++l) {
-        Lane& L = lanes_[l];
-        L.pool.clear();
-        L.initial.clear();
-        L.heap.clear();
-        L.initial_next = 0;
-    }
-    const auto lane_of = [&](std::uint32_t i) -> Lane& {
-        if (active_lanes_ == 1) return lanes_[0];
-        const std::uint32_t place = broad_.place(i);
-        for (std::size_t l = 0; l + 1 < active_lanes_; ++l)
-            if (in_lane(lanes_[l], place)) return lanes_[l];
-        return lanes_[active_lanes_ - 1];
-    };
-    for (const Candidate& c : initial_) {
-        Lane& L = lane_of(c.i);
-        if (c.j != c.i && active_lanes_ > 1 && !in_lane(L, broad_.place(c.j))) L.conflict = true;
-        L.initial.push_back(HeapKey{c.r, c.i, c.j, std::uint32_t(L.pool.size()), c.kind});
-        L.pool.push_back(c);
-    }
+void ContactScheduler::collect_candidates(Lane& L) {
+    // Straight from the threads' lists, on the lane's own thread: no serial merge, and
+    // the lane's pool is written by the thread that reads it.
+    L.pool.clear();
+    L.initial.clear();
+    L.heap.clear();
+    L.initial_next = 0;
+    const bool split = active_lanes_ > 1;
+    for (const std::vector<Candidate>& found : found_)
+        for (const Candidate& c : found) {
+            if (split && !in_lane(L, broad_.place(c.i))) continue;
+            if (split && c.j != c.i && !in_lane(L, broad_.place(c.j))) L.conflict = true;
+            L.initial.push_back(HeapKey{c.r, c.i, c.j, std::uint32_t(L.pool.size()), c.kind});
+            L.pool.push_back(c);
+        }
 }
 
 void ContactScheduler::Lane::sort_initial() {
@@ -749,6 +742,7 @@ void ContactScheduler::resolve(ParticleArrays& s, double t, double dt, std::vect
     if (lanes_.size() < threads) lanes_.resize(threads);
     active_lanes_ = 1;
     for (Lane& L : lanes_) L.clear();
+    for (std::vector<Candidate>& found : found_) found.clear();
     pieces_.clear();
     if (dense_mode_) {
         // The integrated path through both ends: the dense timing of spec 1.4.
@@ -786,12 +780,6 @@ void ContactScheduler::resolve(ParticleArrays& s, double t, double dt, std::vect
     const bool lanes = threads > 1 && n >= kParallelMin && !dense_mode_ && pairs_on_ &&
                        threads <= 32 && split_lanes(s, threads);
     active_lanes_ = lanes ? threads : 1;
-    initial_.clear();
-    for (auto& found : found_) {
-        initial_.insert(initial_.end(), found.begin(), found.end());
-        found.clear();
-    }
-    distribute_candidates();
     for (std::size_t l = 0; l < active_lanes_; ++l) lanes_[l].max_excursion = max_excursion_;
     bool fallback = false;
     if (lanes) {
@@ -803,6 +791,7 @@ void ContactScheduler::resolve(ParticleArrays& s, double t, double dt, std::vect
         for (std::ptrdiff_t l = 0; l < std::ptrdiff_t(active_lanes_); ++l) {
             Lane& L = lanes_[std::size_t(l)];
             try {
+                collect_candidates(L);
                 L.sort_initial();
                 if (!L.conflict) run_lane(L, s);
             } catch (...) {
@@ -818,11 +807,11 @@ void ContactScheduler::resolve(ParticleArrays& s, double t, double dt, std::vect
             ++lane_fallbacks_;
             undo_lanes(s);
             active_lanes_ = 1;
-            distribute_candidates();
             lanes_[0].max_excursion = max_excursion_;
         }
     }
     if (!lanes || fallback) {
+        collect_candidates(lanes_[0]);
         lanes_[0].sort_initial();
         run_lane(lanes_[0], s);
     }

@@ -193,7 +193,8 @@ class ContactScheduler {
     // Whether the lanes' final paths stay more than d apart across every cut.
     bool lanes_stayed_apart(const ParticleArrays& s) const;
     void undo_lanes(ParticleArrays& s);
-    void distribute_candidates();  // initial_ into the active lanes (sorted by each lane)
+    // Lane L's candidates found before any contact, from every thread's list.
+    void collect_candidates(Lane& L);
     // Candidates before any contact, found in parallel: the bed candidates (in index
     // order) and the pair candidates (one sweep over the sorted order).
     void prepare(ParticleArrays& s);
@@ -219,10 +220,10 @@ class ContactScheduler {
     std::vector<std::int32_t> path_of_;  // the record's code (record()), or -1: the chord
     std::vector<Lane> lanes_;            // lanes_[0] alone when contacts run serially
     std::size_t active_lanes_ = 1;
-    std::vector<Candidate> initial_;  // the candidates found before any contact
-    std::vector<Rk45Piece> pieces_;   // dense timing with rk45: the paths' substeps
+    std::vector<Rk45Piece> pieces_;  // dense timing with rk45: the paths' substeps
     double max_excursion_ = 0.0;
-    std::vector<std::vector<Candidate>> found_;  // per thread, before the merge
+    // Per thread, the candidates found before any contact (collected by the lanes).
+    std::vector<std::vector<Candidate>> found_;
     // Per thread, one chunk of places or particles: the sweep's reach and the places (or
     // particles) that a branch-free first pass picked out for the scalar work.
     struct Scratch {
