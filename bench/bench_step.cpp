@@ -19,6 +19,8 @@
 //  Step/full_physics_threads/N/threads:T  full_physics on T OpenMP threads
 //  Ratios/interleaved/N       blocks of the bare kernel, full_physics on one thread and on
 //                             two, taking turns: the ratios with the machine's drift removed
+//  Ratios/scaling_1e6_to_1e4  full_physics at 1e4 and at 1e6 in alternating blocks, one
+//                             thread: the cost per particle-step at 1e6 over that at 1e4
 //  Memory/full_physics/N      resident bytes per particle of an engine (trajectories aside)
 //  Output/trajectory_{double,float32}/N   run-file frames: seconds and bytes per frame
 //  GroupRun_table1, SingleRun_table1      the table-1 runs to convergence
@@ -436,6 +438,44 @@ void InterleavedRatios(benchmark::State& state) {
     state.counters["speedup_rest"] = rest(1) / rest(2);
 }
 
+// The O(N) target as one measurement: an engine at N = 1e4 and one at 1e6, both spun up,
+// step in alternating blocks of about the same wall time (500 and 5 steps), one thread.
+void InterleavedScaling(benchmark::State& state) {
+    spun_cache().reset();  // two engines of their own; no third one alive
+    const Threads one(1);
+    const Variant v{"full_physics"};
+    struct System {
+        Scene scene;
+        std::unique_ptr<Engine> engine;
+        std::uint64_t step = 0;
+        double seconds = 0, particle_steps = 0;
+    };
+    const auto make = [&](int n) {
+        auto sys = std::make_unique<System>();
+        sys->scene = group_scene(n, v);
+        sys->engine = std::make_unique<Engine>(sys->scene, StreamDomain::particle, std::size_t(n),
+                                               *sys->scene.domain.length);
+        load(sys->engine->state(), sys->scene, v, slots(std::size_t(n), false));
+        while (sys->step < kSpinUpSteps) sys->engine->step(sys->step++, false);
+        return sys;
+    };
+    const auto small = make(10000), large = make(1000000);
+    for (auto _ : state)
+        for (System* sys : {small.get(), large.get()}) {
+            const int steps = sys == small.get() ? 500 : 5;
+            const auto t0 = Clock::now();
+            for (int k = 0; k < steps; ++k) sys->engine->step(sys->step++, true);
+            sys->seconds += seconds_since(t0);
+            sys->particle_steps += double(steps) * double(sys->engine->state().size());
+        }
+    common_counters(state, 1000000, large->engine->dt());
+    state.counters["small_per_s"] = small->particle_steps / small->seconds;
+    state.counters["large_per_s"] = large->particle_steps / large->seconds;
+    // Cost per particle-step at 1e6 over the cost at 1e4 (the target is <= 1.3).
+    state.counters["cost_ratio"] =
+        (large->seconds / large->particle_steps) / (small->seconds / small->particle_steps);
+}
+
 // ---- Memory: resident bytes per particle of an engine, after its spin-up and its steps.
 
 double resident_bytes() {
@@ -685,6 +725,9 @@ void register_all() {
             ->Arg(n)
             ->Iterations(iterations)
             ->UseRealTime();
+    benchmark::RegisterBenchmark("Ratios/scaling_1e6_to_1e4", InterleavedScaling)
+        ->Iterations(6)
+        ->UseRealTime();
 
     for (bool f32 : {false, true})
         for (int n : {10000, 100000})

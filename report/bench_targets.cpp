@@ -77,7 +77,7 @@ struct Builder {
     // turns, so the machine's drift cancels), read from the counter `key`.
     void counter(std::string quantity, const std::string& base, long long n, const std::string& key,
                  const std::string& num_key, const std::string& den_key, std::string target,
-                 std::optional<double> lo) {
+                 std::optional<double> lo, std::optional<double> hi = {}) {
         BenchTarget t;
         t.quantity = std::move(quantity);
         t.target = std::move(target);
@@ -94,7 +94,7 @@ struct Builder {
         t.value = v;
         t.measured = fmt::format("{:.3g} ({} ÷ {})", v, rate(r->counter(num_key)),
                                  rate(r->counter(den_key)));
-        if (lo) t.pass = v >= *lo;
+        if (lo || hi) t.pass = (!lo || v >= *lo) && (!hi || v <= *hi);
         out.push_back(std::move(t));
     }
 };
@@ -164,6 +164,11 @@ std::vector<BenchTarget> bench_targets(const Bench& b) {
     t.ratio("Cost per particle-step at N = 10<sup>6</sup> against N = 10<sup>4</sup> (O(N))",
             b.find(full, kN6), b.find(full, kN4), full, kN6, full, kN4, false, "≤ 1.3",
             std::nullopt, 1.3);
+    t.counter(
+        "Cost per particle-step at N = 10<sup>6</sup> against N = 10<sup>4</sup>, the two "
+        "interleaved",
+        "Ratios/scaling_1e6_to_1e4", -1, "cost_ratio", "small_per_s", "large_per_s", "≤ 1.3",
+        std::nullopt, 1.3);
     for (long long n : {kN5, kN6})
         t.ratio(fmt::format("Two OpenMP threads against one, N = {} (throughput)", pow10(n)),
                 b.find(threads, n, 2), b.find(threads, n, 1), threads, n, threads, n, true, "≥ 1.7",

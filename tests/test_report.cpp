@@ -870,6 +870,9 @@ const char* kSyntheticBench = R"({
      "real_time": 90, "time_unit": "ms", "N": 100000, "bare_per_s": 1.2e8,
      "one_thread_per_s": 3.0e7, "two_threads_per_s": 5.4e7, "one_thread_to_bare": 0.25,
      "two_threads_to_one": 1.8},
+    {"name": "Ratios/scaling_1e6_to_1e4/iterations:6/real_time", "run_type": "iteration",
+     "real_time": 350, "time_unit": "ms", "N": 1000000, "small_per_s": 3.6e7,
+     "large_per_s": 2.4e7, "cost_ratio": 1.5},
     {"name": "GroupRun_table1/timing:0/real_time", "run_type": "iteration", "real_time": 800,
      "time_unit": "ms", "N": 8}
   ]})";
@@ -939,6 +942,10 @@ TEST(BenchTargets, RatiosAgainstTheirTargets) {
     const auto& th6_i = target_named(t, "N = 10<sup>6</sup>, interleaved");
     EXPECT_EQ(th6_i.measured, "not measured");
     EXPECT_FALSE(th6_i.pass.has_value());
+    const auto& scale_i = target_named(t, "the two interleaved");
+    EXPECT_DOUBLE_EQ(scale_i.value, 1.5);
+    EXPECT_EQ(scale_i.pass, std::optional<bool>(false));  // 1.5 > 1.3
+    EXPECT_NE(scale_i.measured.find("36 M/s ÷ 24 M/s"), std::string::npos) << scale_i.measured;
     const auto& ap = target_named(t, "All-pairs");
     EXPECT_NEAR(ap.value, 6.0e7 / 1.0e6, 1e-9);
     EXPECT_FALSE(ap.pass.has_value()) << "the issue sets no target for all pairs";
