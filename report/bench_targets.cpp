@@ -81,7 +81,9 @@ struct Builder {
         BenchTarget t;
         t.quantity = std::move(quantity);
         t.target = std::move(target);
-        t.note = "measured interleaved: blocks of 10 steps of each take turns in one benchmark";
+        t.note =
+            "measured interleaved: blocks of steps of each take turns in one benchmark, so "
+            "the machine's drift cancels";
         const BenchRow* r = b.find(base, n);
         const double v = r ? r->counter(key) : kNaN;
         if (!std::isfinite(v)) {

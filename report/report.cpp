@@ -1248,14 +1248,17 @@ ReportResult write_report(const ReportOptions& o) {
                 break;
             }
         for (const auto& r : bench->rows) {
+            // Ratios/ rows time several things per iteration: their figures are counters.
+            const bool ratios_row = r.base.rfind("Ratios/", 0) == 0;
             double ratio = kNaN;
-            if (!base_family.empty())
+            if (!base_family.empty() && !ratios_row)
                 for (const auto& b : bench->rows)
                     if (b.family == base_family && b.n == r.n)
                         ratio = r.ns_per_item() / b.ns_per_item();
             rows.push_back(
                 {cat("<code>", esc(r.name)) + "</code>", r.n > 0 ? std::to_string(r.n) : "—",
-                 fmt::format("{:.4g}", r.real_time_s * 1e3), fixed(r.ns_per_item(), 2),
+                 fmt::format("{:.4g}", r.real_time_s * 1e3),
+                 ratios_row ? "—" : fixed(r.ns_per_item(), 2),
                  std::isfinite(r.items_per_second) ? fmt::format("{:.3g}", r.items_per_second / 1e6)
                                                    : "—",
                  std::isfinite(ratio) ? fmt::format("{:.2f}", ratio) : "—"});
