@@ -209,6 +209,27 @@ double predicted_first_step(const std::string& family, int n) {
     return t2 * std::pow(double(n) / n2, std::clamp(p, 1.0, 2.0));
 }
 
+// A new engine for variant v at n with its initial state (all pairs: none yet, it takes
+// the sweep's spun-up state).
+std::unique_ptr<Spun> fresh(const Variant& v, int n) {
+    auto sp = std::make_unique<Spun>();
+    sp->key = v.key(n);
+    sp->scene = group_scene(n, v);
+    sp->engine = std::make_unique<Engine>(sp->scene, StreamDomain::particle, std::size_t(n),
+                                          *sp->scene.domain.length, v.all_pairs);
+    if (!v.all_pairs) load(sp->engine->state(), sp->scene, v, slots(std::size_t(n), v.shuffled));
+    return sp;
+}
+
+// Steps sp on all cores up to kSpinUpSteps, untimed but for its first step.
+void spin_up(Spun& sp) {
+    const Threads all(cores());
+    const auto t0 = Clock::now();
+    sp.engine->step(sp.step++, false);
+    sp.first_step_s = seconds_since(t0);
+    while (sp.step < kSpinUpSteps) sp.engine->step(sp.step++, false);
+}
+
 // The engine for variant v at n, spun up kSpinUpSteps on all cores; nullptr (and the
 // benchmark skipped) when its first step is predicted to exceed the budget.
 Spun* spun(const Variant& v, int n, benchmark::State& state) {
@@ -223,11 +244,7 @@ Spun* spun(const Variant& v, int n, benchmark::State& state) {
                                 .c_str());
         return nullptr;
     }
-    auto sp = std::make_unique<Spun>();
-    sp->key = v.key(n);
-    sp->scene = group_scene(n, v);
-    sp->engine = std::make_unique<Engine>(sp->scene, StreamDomain::particle, std::size_t(n),
-                                          *sp->scene.domain.length, v.all_pairs);
+    auto sp = fresh(v, n);
     if (v.all_pairs) {
         // All pairs costs O(N^2) a step: it starts from the sweep's spun-up state instead
         // of spinning up itself (the same physics, and the same state the sweep measures).
@@ -238,16 +255,10 @@ Spun* spun(const Variant& v, int n, benchmark::State& state) {
         if (!base) return nullptr;
         sp->engine->state() = base->engine->state();
         sp->step = base->step;
-    } else {
-        load(sp->engine->state(), sp->scene, v, slots(std::size_t(n), v.shuffled));
     }
     cache.reset();
-    const Threads all(cores());
-    const auto t0 = Clock::now();
-    sp->engine->step(sp->step++, false);
-    sp->first_step_s = seconds_since(t0);
+    spin_up(*sp);
     first_steps()[v.family].push_back({n, sp->first_step_s});
-    while (sp->step < kSpinUpSteps) sp->engine->step(sp->step++, false);
     cache = std::move(sp);
     return cache.get();
 }
@@ -444,36 +455,24 @@ void InterleavedScaling(benchmark::State& state) {
     spun_cache().reset();  // two engines of their own; no third one alive
     const Threads one(1);
     const Variant v{"full_physics"};
-    struct System {
-        Scene scene;
-        std::unique_ptr<Engine> engine;
-        std::uint64_t step = 0;
-        double seconds = 0, particle_steps = 0;
-    };
-    const auto make = [&](int n) {
-        auto sys = std::make_unique<System>();
-        sys->scene = group_scene(n, v);
-        sys->engine = std::make_unique<Engine>(sys->scene, StreamDomain::particle, std::size_t(n),
-                                               *sys->scene.domain.length);
-        load(sys->engine->state(), sys->scene, v, slots(std::size_t(n), false));
-        while (sys->step < kSpinUpSteps) sys->engine->step(sys->step++, false);
-        return sys;
-    };
-    const auto small = make(10000), large = make(1000000);
+    const std::unique_ptr<Spun> systems[2] = {fresh(v, 10000), fresh(v, 1000000)};
+    const int block[2] = {500, 5};
+    double seconds[2] = {0, 0}, particle_steps[2] = {0, 0};
+    for (const auto& sp : systems) spin_up(*sp);
     for (auto _ : state)
-        for (System* sys : {small.get(), large.get()}) {
-            const int steps = sys == small.get() ? 500 : 5;
+        for (int k = 0; k < 2; ++k) {
+            Spun& sp = *systems[k];
             const auto t0 = Clock::now();
-            for (int k = 0; k < steps; ++k) sys->engine->step(sys->step++, true);
-            sys->seconds += seconds_since(t0);
-            sys->particle_steps += double(steps) * double(sys->engine->state().size());
+            for (int m = 0; m < block[k]; ++m) sp.engine->step(sp.step++, true);
+            seconds[k] += seconds_since(t0);
+            particle_steps[k] += double(block[k]) * double(sp.engine->state().size());
         }
-    common_counters(state, 1000000, large->engine->dt());
-    state.counters["small_per_s"] = small->particle_steps / small->seconds;
-    state.counters["large_per_s"] = large->particle_steps / large->seconds;
+    common_counters(state, 1000000, systems[1]->engine->dt());
+    state.counters["small_per_s"] = particle_steps[0] / seconds[0];
+    state.counters["large_per_s"] = particle_steps[1] / seconds[1];
     // Cost per particle-step at 1e6 over the cost at 1e4 (the target is <= 1.3).
     state.counters["cost_ratio"] =
-        (large->seconds / large->particle_steps) / (small->seconds / small->particle_steps);
+        (seconds[1] / particle_steps[1]) / (seconds[0] / particle_steps[0]);
 }
 
 // ---- Memory: resident bytes per particle of an engine, after its spin-up and its steps.

@@ -294,10 +294,6 @@ void ContactScheduler::apply_bed(Lane& L, ParticleArrays& s, const Candidate& c,
                                  const HeapKey& key) {
     const std::uint32_t i = c.i;
     save(L, s, i);
-    const auto emit = [&](const Event& ev) {
-        L.events.push_back(ev);
-        L.event_keys.push_back(key);
-    };
     const Vec2 v_in = path(s, i).velocity(c.r);
     if (c.bed.separating) {
         // Continue from here at the interpolated velocity, which leaves the grain; held on
@@ -315,11 +311,12 @@ void ContactScheduler::apply_bed(Lane& L, ParticleArrays& s, const Candidate& c,
     ev.alpha = c.bed.virtual_rebound_angle;
     ev.u_out = v_out.x();
     ev.v_out = v_out.y();
-    emit(ev);
+    L.emit(ev, key);
     if (bed_.stopping && saltation_stops(v_out, bed_.stop_speed)) {
         ++L.counters.stops;
-        emit(
-            Event{t, EventKind::stop, std::int32_t(i), -1, c.bed.position.x(), c.bed.position.y()});
+        L.emit(
+            Event{t, EventKind::stop, std::int32_t(i), -1, c.bed.position.x(), c.bed.position.y()},
+            key);
         s.resting[i] = 1;
         replace_path(L, s, i, Segment::straight(c.bed.position, Vec2::Zero(), c.r, dt_));
     } else {
@@ -366,8 +363,7 @@ void ContactScheduler::apply_pair(Lane& L, ParticleArrays& s, const Candidate& c
     // Momentum passed upward: the change of the upper particle's vertical momentum.
     ev.momentum_up = pi.y() >= pj.y() ? m * (out.v1.y() - vi.y()) : m * (out.v2.y() - vj.y());
     ev.elastic_fallback = out.elastic_fallback;
-    L.events.push_back(ev);
-    L.event_keys.push_back(key);
+    L.emit(ev, key);
 
     ++L.counters.particle_collisions;
     if (out.elastic_fallback) ++L.counters.elastic_fallbacks;
@@ -526,11 +522,8 @@ void ContactScheduler::find_pair_candidates(const ParticleArrays& s) {
 
 void ContactScheduler::collect_candidates(Lane& L) {
     // Straight from the threads' lists, on the lane's own thread: no serial merge, and
-    // the lane's pool is written by the thread that reads it.
-    L.pool.clear();
-    L.initial.clear();
-    L.heap.clear();
-    L.initial_next = 0;
+    // the lane's pool is written by the thread that reads it. (The lane is empty: every
+    // lane is cleared at the start of the step, and again when undone.)
     const bool split = active_lanes_ > 1;
     for (const std::vector<Candidate>& found : found_)
         for (const Candidate& c : found) {

@@ -135,6 +135,10 @@ class ContactScheduler {
         void reserve(std::size_t records, std::size_t contacts);
         void clear();
         void sort_initial();
+        void emit(const Event& ev, const HeapKey& from) {  // an event, and its place in order
+            events.push_back(ev);
+            event_keys.push_back(from);
+        }
         bool pop(HeapKey& next);  // the next candidate, false when none is left
     };
     // A record's code in path_of_: its lane above kLaneShift, its index in the lane below.
