@@ -21,6 +21,8 @@
 //                             two, taking turns: the ratios with the machine's drift removed
 //  Ratios/scaling_1e6_to_1e4  full_physics at 1e4 and at 1e6 in alternating blocks, one
 //                             thread: the cost per particle-step at 1e6 over that at 1e4
+//  Ratios/storage_sort/N      from a shuffled start, an engine that sorts its storage into
+//                             x order and one that never does, in alternating blocks
 //  Memory/full_physics/N      resident bytes per particle of an engine (trajectories aside)
 //  Output/trajectory_{double,float32}/N   run-file frames: seconds and bytes per frame
 //  GroupRun_table1, SingleRun_table1      the table-1 runs to convergence
@@ -475,6 +477,40 @@ void InterleavedScaling(benchmark::State& state) {
         (seconds[1] / particle_steps[1]) / (seconds[0] / particle_steps[0]);
 }
 
+// The sort of the storage into x order (engine/storage_order.hpp) as one measurement:
+// two engines from the same shuffled start (index order unrelated to x order, as after
+// a long run), one sorting its storage every kStorageSortInterval steps and one never,
+// step in alternating blocks of that many steps, one thread. The sorting engine pays for
+// its sorts, one per block.
+void InterleavedStorageSort(benchmark::State& state) {
+    const int n = int(state.range(0));
+    spun_cache().reset();  // two engines of their own; no third one alive
+    const Threads one(1);
+    const Variant v{"full_physics_shuffled", CollisionTiming::paper, false, true};
+    const std::unique_ptr<Spun> systems[2] = {fresh(v, n), fresh(v, n)};
+    systems[1]->engine->set_storage_sort_interval(0);
+    for (const auto& sp : systems) spin_up(*sp);
+    const std::uint64_t sorts0 = systems[0]->engine->storage_sorts();
+    double seconds[2] = {0, 0};
+    for (auto _ : state)
+        for (int k = 0; k < 2; ++k) {
+            Spun& sp = *systems[k];
+            const auto t0 = Clock::now();
+            for (std::uint32_t m = 0; m < kStorageSortInterval; ++m)
+                sp.engine->step(sp.step++, true);
+            seconds[k] += seconds_since(t0);
+        }
+    const double steps = double(state.iterations()) * double(kStorageSortInterval) * n;
+    common_counters(state, n, systems[0]->engine->dt());
+    state.counters["threads"] = 1;
+    state.counters["sort_interval_steps"] = kStorageSortInterval;
+    state.counters["sorts_per_block"] =
+        double(systems[0]->engine->storage_sorts() - sorts0) / double(state.iterations());
+    state.counters["sorted_per_s"] = steps / seconds[0];
+    state.counters["unsorted_per_s"] = steps / seconds[1];
+    state.counters["sorted_to_unsorted"] = seconds[1] / seconds[0];
+}
+
 // ---- Memory: resident bytes per particle of an engine, after its spin-up and its steps.
 
 double resident_bytes() {
@@ -727,6 +763,11 @@ void register_all() {
     benchmark::RegisterBenchmark("Ratios/scaling_1e6_to_1e4", InterleavedScaling)
         ->Iterations(6)
         ->UseRealTime();
+    for (const auto& [n, iterations] : {std::pair{100000, 10}, {1000000, 2}})
+        benchmark::RegisterBenchmark("Ratios/storage_sort", InterleavedStorageSort)
+            ->Arg(n)
+            ->Iterations(iterations)
+            ->UseRealTime();
 
     for (bool f32 : {false, true})
         for (int n : {10000, 100000})

@@ -88,6 +88,14 @@ class BroadPhase {
 
     std::size_t size() const { return order_.size(); }
 
+    // The storage was just moved into this order (Engine::sort_storage): place k now holds
+    // particle k. The keys stay, as the previous step's start x of each place.
+    void renumber() {
+        for_chunks(order_.size(), [&](std::size_t first, std::size_t last) {
+            for (std::size_t k = first; k < last; ++k) order_[k] = place_[k] = std::uint32_t(k);
+        });
+    }
+
     // Whether sweep_pairs must visit every pair: the oracle, or a domain so short that
     // a reach of `window` could meet the same neighbour on both sides.
     bool sweeps_all(double window) const {

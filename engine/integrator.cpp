@@ -22,18 +22,29 @@ inline void step_particle(const Accel& accel, const Rk45Control& c, double fu, d
     }
 }
 
-// `count` particles (a multiple of kSimdLanes) through a fixed step, as one vector loop
-// calling libmvec's log. The scalar remainder loop the compiler adds never runs, and the
-// function is not inlined, so full and padded blocks run the very same instructions.
+// Particles per call of advance_block: a fixed trip count, a multiple of every build's
+// vector width. With a trip count known only at run time GCC 12 sent a short loop (under
+// 64 particles: the padded last block, a short last chunk) to its scalar copy, whose log
+// differs from the vector one in the last bit, so a particle's bits depended on its slot
+// in the arrays, which the sort of the storage changes (storage_order.hpp). 256 rather
+// than 64: the call per block cost the cheap gravity-only kernel ~15 % at 64.
+inline constexpr std::size_t kKernelBlock = 256;
+static_assert(kKernelBlock % kSimdLanes == 0 && kChunk % kKernelBlock == 0);
+
+// One block of kKernelBlock particles through a fixed step, as one vector loop calling
+// libmvec's log; every particle of every block runs the very same instructions (noipa:
+// no clone of it is specialised for one caller).
 template <IntegratorKind Kind, bool Turbulence, class Accel>
-[[gnu::noinline]] std::size_t advance_block(
-    const Accel accel, double dt, const double* __restrict x, const double* __restrict y,
-    const double* __restrict u, const double* __restrict v, const double* __restrict fu,
-    const double* __restrict fv, const std::uint8_t* __restrict resting, double* __restrict xe,
-    double* __restrict ye, double* __restrict ue, double* __restrict ve, std::size_t count) {
+[[gnu::noipa]] std::size_t advance_block(const Accel accel, double dt, const double* __restrict x,
+                                         const double* __restrict y, const double* __restrict u,
+                                         const double* __restrict v, const double* __restrict fu,
+                                         const double* __restrict fv,
+                                         const std::uint8_t* __restrict resting,
+                                         double* __restrict xe, double* __restrict ye,
+                                         double* __restrict ue, double* __restrict ve) {
     double diverged = 0.0;  // a double: GCC 12 vectorises this reduction, not an integer one
 #pragma omp simd simdlen(kSimdLanes) reduction(+ : diverged)
-    for (std::size_t k = 0; k < count; ++k) {
+    for (std::size_t k = 0; k < kKernelBlock; ++k) {
         double xi = x[k], yi = y[k], ui = u[k], vi = v[k];
         double fui = 0.0, fvi = 0.0;
         if constexpr (Turbulence) fui = fu[k], fvi = fv[k];
@@ -78,21 +89,24 @@ struct Kernel {
             (void)c;
             const double* fu = Turbulence ? s.fluct_u.data() : nullptr;
             const double* fv = Turbulence ? s.fluct_v.data() : nullptr;
-            const std::size_t full = n / kSimdLanes, in_blocks = full * kSimdLanes;
+            const std::size_t full = n / kKernelBlock, in_blocks = full * kKernelBlock;
             std::atomic<std::size_t> diverged{0};
-            for_chunks(in_blocks, [&](std::size_t o, std::size_t last) {
-                diverged += advance_block<Kind, Turbulence>(
-                    accel, dt, &s.x[o], &s.y[o], &s.u[o], &s.v[o], fu ? fu + o : nullptr,
-                    fv ? fv + o : nullptr, &s.resting[o], &s.x_end[o], &s.y_end[o], &s.u_end[o],
-                    &s.v_end[o], last - o);
+            for_chunks(in_blocks, [&](std::size_t first, std::size_t last) {
+                std::size_t lost = 0;
+                for (std::size_t o = first; o < last; o += kKernelBlock)
+                    lost += advance_block<Kind, Turbulence>(
+                        accel, dt, &s.x[o], &s.y[o], &s.u[o], &s.v[o], fu ? fu + o : nullptr,
+                        fv ? fv + o : nullptr, &s.resting[o], &s.x_end[o], &s.y_end[o], &s.u_end[o],
+                        &s.v_end[o]);
+                diverged += lost;
             });
-            const std::size_t rest = n - full * kSimdLanes;
+            const std::size_t rest = n - in_blocks;
             if (rest > 0) {
                 // The last, partial block, padded with resting particles one d above the bed.
-                alignas(64) double in[6][kSimdLanes] = {}, out[4][kSimdLanes];
-                std::uint8_t resting[kSimdLanes];
-                for (std::size_t k = 0; k < kSimdLanes; ++k) {
-                    const std::size_t i = full * kSimdLanes + k;
+                alignas(64) double in[6][kKernelBlock] = {}, out[4][kKernelBlock];
+                std::uint8_t resting[kKernelBlock];
+                for (std::size_t k = 0; k < kKernelBlock; ++k) {
+                    const std::size_t i = in_blocks + k;
                     const bool real = k < rest;
                     in[0][k] = real ? s.x[i] : 0.0;
                     in[1][k] = real ? s.y[i] : p.d;
@@ -104,11 +118,11 @@ struct Kernel {
                     }
                     resting[k] = real ? s.resting[i] : 1;
                 }
-                diverged += advance_block<Kind, Turbulence>(accel, dt, in[0], in[1], in[2], in[3],
-                                                            in[4], in[5], resting, out[0], out[1],
-                                                            out[2], out[3], kSimdLanes);
+                diverged +=
+                    advance_block<Kind, Turbulence>(accel, dt, in[0], in[1], in[2], in[3], in[4],
+                                                    in[5], resting, out[0], out[1], out[2], out[3]);
                 for (std::size_t k = 0; k < rest; ++k) {
-                    const std::size_t i = full * kSimdLanes + k;
+                    const std::size_t i = in_blocks + k;
                     s.x_end[i] = out[0][k];
                     s.y_end[i] = out[1][k];
                     s.u_end[i] = out[2][k];

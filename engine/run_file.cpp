@@ -420,7 +420,7 @@ void RunFileWriter::frame(double t, const ParticleArrays& s) {
     if (out.t_stop && t > *out.t_stop + 1e-12) return;
     m.bt.push_back(t);
     for (int id : m.subset) {
-        const auto i = std::size_t(id);
+        const auto i = std::size_t(s.slot_of_id[std::size_t(id)]);  // storage_order.hpp
         if (m.float32) {
             m.fx.push_back(float(s.x[i]));
             m.fy.push_back(float(s.y[i]));

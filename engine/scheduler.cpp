@@ -108,6 +108,7 @@ bool ContactScheduler::Lane::pop(HeapKey& next) {
 void ContactScheduler::reserve(std::size_t n) {
     const std::size_t contacts = 256 + n / 8;  // ~50x the table-1 contacts per step
     path_of_.assign(n, -1);
+    relaunch_order_.reserve(n);
     // Lane 0 can hold every contact of the step; further lanes (threads) share them.
     const std::size_t threads = std::size_t(max_threads());
     lanes_.resize(threads);
@@ -136,8 +137,14 @@ void ContactScheduler::begin_step(ParticleArrays& s, double t, std::vector<Event
         const void* hit = from < n ? std::memchr(resting + from, 1, n - from) : nullptr;
         return hit ? std::size_t(static_cast<const std::uint8_t*>(hit) - resting) : n;
     };
-    for (std::size_t k = next_resting(0); k < n; k = next_resting(k + 1)) {
-        const auto i = std::uint32_t(k);
+    // In the order of the particles' numbers, not of their slots (a relaunch can block
+    // the next one), so that a sort of the storage changes nothing.
+    relaunch_order_.clear();
+    for (std::size_t k = next_resting(0); k < n; k = next_resting(k + 1))
+        relaunch_order_.push_back(std::uint32_t(k));
+    std::sort(relaunch_order_.begin(), relaunch_order_.end(),
+              [&](std::uint32_t a, std::uint32_t b) { return s.id[a] < s.id[b]; });
+    for (const std::uint32_t i : relaunch_order_) {
         bool blocked = false;
         if (pairs_on_) {
             broad_.for_each_near(i, s.x[i] - d, s.x[i] + d, [&](std::uint32_t j) {
@@ -199,7 +206,7 @@ void ContactScheduler::save(Lane& L, const ParticleArrays& s, std::uint32_t i) {
 }
 
 void ContactScheduler::push(Lane& L, const Candidate& c) {
-    L.heap.push_back(HeapKey{c.r, c.i, c.j, std::uint32_t(L.pool.size()), c.kind});
+    L.heap.push_back(key_of(c, std::uint32_t(L.pool.size())));
     L.pool.push_back(c);
     std::push_heap(L.heap.begin(), L.heap.end(), std::greater<HeapKey>());
 }
@@ -223,28 +230,37 @@ void ContactScheduler::schedule_bed(ParticleArrays& s, std::uint32_t i,
     const BedContact hit = find_bed_contact(bed_, sg, sg.r0, &patch, rng, s.patch_count[i]);
     if (hit.r < 0.0) return;
     const std::uint32_t v = version(i);
-    out.push_back(Candidate{hit.r, 0, i, i, v, v, hit});
+    const auto number = std::uint32_t(s.id[i]);
+    out.push_back(Candidate{hit.r, 0, i, i, number, number, v, v, hit});
 }
 
 void ContactScheduler::schedule_pair(const ParticleArrays& s,
                                      const std::vector<std::uint64_t>& paper_done, std::uint32_t i,
                                      std::uint32_t j, std::vector<Candidate>& out) const {
-    const Segment si = path(s, i);
-    const Segment sj = path(s, j);
     const Vec2 shift(periodic_.image_shift(s.x[i], s.x[j]), 0.0);
     if (paper_mode_) {
-        // Eq. 5 at the end of the step, and at most one collision per pair per step.
-        if ((si.position(1.0) - sj.position(1.0) - shift).squaredNorm() >= physics_.d * physics_.d)
+        // Eq. 5 at the end of the step, and at most one collision per pair per step. Most
+        // pairs fail the first test, which needs only the end positions.
+        if ((end_position(s, i) - end_position(s, j) - shift).squaredNorm() >=
+            physics_.d * physics_.d)
             return;
         if (std::binary_search(paper_done.begin(), paper_done.end(), pair_key(i, j))) return;
     }
+    const Segment si = path(s, i);
+    const Segment sj = path(s, j);
     const double r = first_touch(si, sj, shift, physics_.d, std::max(si.r0, sj.r0));
     if (r < 0.0) return;
     // Paper mode skips a pair whose interpolated velocities already separate; the other
     // modes keep it so that apply_pair can restart both paths there (no overlap is left).
     const Vec2 normal = (si.position(r) - sj.position(r) - shift).normalized();
     if (paper_mode_ && !approaching(si.velocity(r), sj.velocity(r), normal)) return;
-    Candidate c{r, 1, std::min(i, j), std::max(i, j), 0, 0, {}};
+    // The roles in the collision by particle number, not by slot: the response is not
+    // bitwise symmetric in them, and a sort of the storage changes the slots.
+    const auto id_i = std::uint32_t(s.id[i]), id_j = std::uint32_t(s.id[j]);
+    const bool i_first = id_i < id_j;
+    Candidate c{
+        r, 1, i_first ? i : j, i_first ? j : i, i_first ? id_i : id_j, i_first ? id_j : id_i, 0,
+        0, {}};
     c.version_i = version(c.i);
     c.version_j = version(c.j);
     out.push_back(c);
@@ -529,13 +545,13 @@ void ContactScheduler::collect_candidates(Lane& L) {
         for (const Candidate& c : found) {
             if (split && !in_lane(L, broad_.place(c.i))) continue;
             if (split && c.j != c.i && !in_lane(L, broad_.place(c.j))) L.conflict = true;
-            L.initial.push_back(HeapKey{c.r, c.i, c.j, std::uint32_t(L.pool.size()), c.kind});
+            L.initial.push_back(key_of(c, std::uint32_t(L.pool.size())));
             L.pool.push_back(c);
         }
 }
 
 void ContactScheduler::Lane::sort_initial() {
-    // (r, kind, i, j) is a total order, so the result does not depend on the merge order.
+    // (r, kind, numbers) is a total order, so the result does not depend on the merge order.
     std::sort(initial.begin(), initial.end(),
               [](const HeapKey& a, const HeapKey& b) { return b > a; });
 }
@@ -809,7 +825,7 @@ void ContactScheduler::resolve(ParticleArrays& s, double t, double dt, std::vect
         run_lane(lanes_[0], s);
     }
 
-    // The lanes' events in the one order of (r, kind, i, j), as one lane gives them.
+    // The lanes' events in the one order of (r, kind, numbers), as one lane gives them.
     std::uint64_t processed = 0;
     std::size_t heads[64] = {};
     for (;;) {

@@ -55,6 +55,10 @@ class ContactScheduler {
     // bed (spec 1.3); for the particles [first, last), in the engine's end-of-step pass.
     void leave_patches(ParticleArrays& s, std::size_t first, std::size_t last) const;
 
+    // The x order of the last step's start, and the storage moved into it.
+    const BroadPhase& broad_phase() const { return broad_; }
+    void storage_sorted() { broad_.renumber(); }
+
     const ContactCounters& counters() const { return counters_; }
     // Wall time spent on bed contacts and on pair contacts (broad phase included).
     double bed_seconds() const { return bed_seconds_; }
@@ -70,8 +74,9 @@ class ContactScheduler {
   private:
     struct Candidate {
         double r;
-        std::uint8_t kind;  // 0 bed, 1 pair
-        std::uint32_t i, j;
+        std::uint8_t kind;                 // 0 bed, 1 pair
+        std::uint32_t i, j;                // slots
+        std::uint32_t number_i, number_j;  // the particles' numbers (ids): the order of ties
         std::uint32_t version_i, version_j;
         BedContact bed;  // ordered through its HeapKey
     };
@@ -85,19 +90,25 @@ class ContactScheduler {
         std::uint32_t bed_contacts = 0;
     };
 
-    // The order (r, kind, i, j) of candidates, as a small key into a lane's pool.
+    // The order (r, kind, number_i, number_j) of candidates, as a small key into a lane's
+    // pool. Ties (contacts at the same r, such as overlaps at r = 0) go by the particles'
+    // numbers, not their slots, so that a sort of the storage changes nothing.
     struct HeapKey {
         double r;
-        std::uint32_t i, j;
+        std::uint32_t i, j;  // slots, for prefetching
+        std::uint32_t number_i, number_j;
         std::uint32_t slot;  // index into the lane's pool
         std::uint8_t kind;
         bool operator>(const HeapKey& o) const {
             if (r != o.r) return r > o.r;
             if (kind != o.kind) return kind > o.kind;
-            if (i != o.i) return i > o.i;
-            return j > o.j;
+            if (number_i != o.number_i) return number_i > o.number_i;
+            return number_j > o.number_j;
         }
     };
+    static HeapKey key_of(const Candidate& c, std::uint32_t slot) {
+        return HeapKey{c.r, c.i, c.j, c.number_i, c.number_j, slot, c.kind};
+    }
     // What particle i was before the contacts of this step changed it (a lane's undo).
     struct Saved {
         std::uint32_t i;
@@ -152,6 +163,12 @@ class ContactScheduler {
     Segment path(const ParticleArrays& s, std::uint32_t i) const {
         const std::int32_t p = path_of_[i];
         return p < 0 ? chord(s, i) : record(p).seg;
+    }
+    // path(s, i).position(1.0), without building the chord (the same operations: a + b).
+    Vec2 end_position(const ParticleArrays& s, std::uint32_t i) const {
+        const std::int32_t p = path_of_[i];
+        if (p >= 0) return record(p).seg.position(1.0);
+        return Vec2(s.x[i] + (s.x_end[i] - s.x[i]), s.y[i] + (s.y_end[i] - s.y[i]));
     }
     std::uint32_t version(std::uint32_t i) const {
         const std::int32_t p = path_of_[i];
@@ -221,8 +238,9 @@ class ContactScheduler {
     double t0_ = 0, dt_ = 0;
 
     // Per-step working arrays; their capacity is kept, so a step allocates nothing.
-    std::vector<std::int32_t> path_of_;  // the record's code (record()), or -1: the chord
-    std::vector<Lane> lanes_;            // lanes_[0] alone when contacts run serially
+    std::vector<std::int32_t> path_of_;          // the record's code (record()), or -1: the chord
+    std::vector<std::uint32_t> relaunch_order_;  // this step's resting particles, by number
+    std::vector<Lane> lanes_;                    // lanes_[0] alone when contacts run serially
     std::size_t active_lanes_ = 1;
     std::vector<Rk45Piece> pieces_;  // dense timing with rk45: the paths' substeps
     double max_excursion_ = 0.0;

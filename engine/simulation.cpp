@@ -55,10 +55,32 @@ Engine::Engine(const Scene& scene, StreamDomain domain, std::size_t n, double le
     scheduler_.set_dynamics(dynamics_);
     events_.reserve(256 + n / 8);  // a step's events; see ContactScheduler::reserve
     scheduler_.reserve(n);
+    const bool sorted_pays = n >= kStorageSortMin && scene.effects.particle_collisions;
+    set_storage_sort_interval(sorted_pays ? kStorageSortInterval : 0);
+}
+
+void Engine::set_storage_sort_interval(std::uint32_t steps) {
+    // The broad phase's order exists only with pair collisions.
+    storage_sort_interval_ = scene_.effects.particle_collisions ? steps : 0;
+    if (storage_sort_interval_ > 0) permutation_.reserve(state_.size());
+}
+
+void Engine::sort_storage() {
+    const BroadPhase& broad = scheduler_.broad_phase();
+    if (broad.size() != state_.size()) return;  // no step yet: sorted after the first
+    const std::vector<std::uint32_t>& order = broad.order();
+    state_.for_each_array([&](auto& a) { permutation_.apply(a, order); });
+    stats_.for_each_particle_array([&](auto& a) { permutation_.apply(a, order); });
+    for (std::size_t k = 0; k < state_.size(); ++k)
+        state_.slot_of_id[std::size_t(state_.id[k])] = std::uint32_t(k);
+    scheduler_.storage_sorted();
+    steps_since_sort_ = 0;
+    ++storage_sorts_;
 }
 
 void Engine::step(std::uint64_t step_index, bool counting) {
     const double t = double(step_index) * dt_;
+    if (storage_sort_interval_ > 0 && ++steps_since_sort_ >= storage_sort_interval_) sort_storage();
     events_.clear();
     scheduler_.begin_step(state_, t, events_);
 
@@ -75,6 +97,11 @@ void Engine::step(std::uint64_t step_index, bool counting) {
 
     t0 = Clock::now();
     stats_.on_events(events_, state_, counting);
+    if (storage_sorts_ > 0)  // the events named particles by slot: name them by number
+        for (Event& ev : events_) {
+            ev.i = std::int32_t(state_.id[std::size_t(ev.i)]);
+            if (ev.j >= 0) ev.j = std::int32_t(state_.id[std::size_t(ev.j)]);
+        }
     end_of_step(counting);  // the bed patches left, boundaries, statistics of the state
     times_.statistics += seconds_since(t0);
     if (nan_count_ > 0) diverged(t + dt_);

@@ -14,6 +14,7 @@
 #include "engine/physics.hpp"
 #include "engine/scheduler.hpp"
 #include "engine/statistics.hpp"
+#include "engine/storage_order.hpp"
 
 namespace bedload {
 
@@ -47,6 +48,7 @@ class Engine {
     const Physics& physics() const { return physics_; }
     const Dynamics& dynamics() const { return dynamics_; }
     const Derived& derived() const { return derived_; }
+    // This step's events; their i and j are the particles' numbers (ParticleArrays::id).
     const std::vector<Event>& step_events() const { return events_; }
     StageTimes& times() { return times_; }
     std::uint64_t nan_count() const { return nan_count_; }
@@ -55,7 +57,17 @@ class Engine {
     void step(std::uint64_t step_index, bool counting);
     double dt() const { return dt_; }
 
+    // Steps between two sorts of the storage into x order (storage_order.hpp); 0: never.
+    // By default kStorageSortInterval for N >= kStorageSortMin with pair collisions (the
+    // broad phase's order is what the storage is sorted into), else 0. Particle i of
+    // state() is then the particle numbered state().id[i].
+    void set_storage_sort_interval(std::uint32_t steps);
+    std::uint32_t storage_sort_interval() const { return storage_sort_interval_; }
+    std::uint64_t storage_sorts() const { return storage_sorts_; }
+
   private:
+    // Moves every per-particle array into the broad phase's x order.
+    void sort_storage();
     // The end-of-step pass: each chunk of particles once, while it is in cache.
     void end_of_step(bool counting);
     std::size_t apply_boundaries(std::size_t first, std::size_t last);
@@ -74,6 +86,9 @@ class Engine {
     StreamDomain domain_;
     double dt_;
     std::uint64_t nan_count_ = 0;
+    Permutation permutation_;
+    std::uint32_t storage_sort_interval_ = 0, steps_since_sort_ = 0;
+    std::uint64_t storage_sorts_ = 0;
 };
 
 class RunFileWriter;

@@ -24,7 +24,22 @@ struct ParticleArrays {
     // rk45: each particle's last accepted substep [s], carried to the next step.
     std::vector<double> substep;
 
+    // Where particle `id` is stored: the inverse of id (Engine::sort_storage moves them).
+    std::vector<std::uint32_t> slot_of_id;
+
     std::size_t size() const { return x.size(); }
+
+    // Every per-particle array indexed by slot, for f(array): what a sort of the storage
+    // moves (storage_order.hpp). slot_of_id is indexed by id and is rebuilt instead.
+    template <class F>
+    void for_each_array(F&& f) {
+        for (auto* a : {&x, &y, &u, &v, &x_end, &y_end, &u_end, &v_end, &patch_origin, &fluct_u,
+                        &fluct_v, &substep})
+            f(*a);
+        for (auto* a : {&id, &draws, &patch_count, &turbulence_draws}) f(*a);
+        for (auto* a : {&resting, &patch_active}) f(*a);
+        f(wraps);
+    }
 
     // The turbulence and rk45 arrays stay empty in runs without them (memory per particle).
     void resize(std::size_t n, bool turbulence = true, bool adaptive_steps = true) {
@@ -41,7 +56,12 @@ struct ParticleArrays {
         wraps.assign(n, 0);
         patch_active.assign(n, 0);
         patch_count.assign(n, 0);
+        slot_of_id.resize(n);
+        for (std::size_t i = 0; i < n; ++i) slot_of_id[i] = std::uint32_t(i);
     }
 };
+// A new array must join for_each_array, or a sort of the storage would leave it behind.
+static_assert(sizeof(ParticleArrays) == 20 * sizeof(std::vector<double>),
+              "every per-particle array is listed in ParticleArrays::for_each_array");
 
 }  // namespace bedload

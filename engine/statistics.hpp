@@ -78,6 +78,15 @@ class Statistics {
     std::vector<double> hops_per_sequence() const { return sequence_lengths_; }
     double last_change() const { return last_change_; }
 
+    // The per-particle hop records, indexed by slot like ParticleArrays: what a sort of
+    // the storage moves with the particles (storage_order.hpp).
+    template <class F>
+    void for_each_particle_array(F&& f) {
+        for (auto* a : {&hop_t0_, &hop_x0_, &hop_peak_}) f(*a);
+        for (auto* a : {&hop_open_, &sequence_open_}) f(*a);
+        f(sequence_hops_);
+    }
+
   private:
     int bin_of(double y) const;
 

@@ -264,6 +264,12 @@ std::vector<BenchTarget> bench_targets(const Bench& b) {
                 b.find("Step/full_physics_shuffled", n), b.find(full, n),
                 "Step/full_physics_shuffled", n, full, n, false, "—", std::nullopt, std::nullopt,
                 "≈ 1 when a sorted start's memory layout is no advantage");
+    for (long long n : {kN5, kN6})
+        t.counter(fmt::format("Storage sorted into x order every few steps against never, from a "
+                              "shuffled start, N = {}, interleaved (throughput)",
+                              pow10(n)),
+                  "Ratios/storage_sort", n, "sorted_to_unsorted", "sorted_per_s", "unsorted_per_s",
+                  "— (engine/storage_order.hpp)", std::nullopt);
     {
         const BenchRow* d = b.find("Step/dense", kN5);
         std::string note;

@@ -1,8 +1,8 @@
 // The vectorised inner loop (issue 7). Work is cut into fixed chunks of kChunk
-// particles, whatever the thread count, so a particle's code path is fixed by its
-// place in the arrays and never by the thread split. Within full chunks every
-// particle takes the vector path (the compiler runs short loops, e.g. a last partial
-// chunk, through its scalar copy; that copy is as fixed as the chunks).
+// particles, whatever the thread count, and each chunk into blocks of a fixed size (the
+// last one padded), so every particle takes the one vector path: its bits depend neither
+// on the thread split nor on its slot in the arrays, which the sort of the storage
+// changes (storage_order.hpp).
 #include <gtest/gtest.h>
 
 #include "engine/integrator.hpp"
@@ -33,13 +33,14 @@ ParticleArrays step_copies(const Scene& scene, std::size_t n) {
 
 }  // namespace
 
-TEST(Kernels, EveryParticleOfAFullChunkTakesTheSamePath) {
+TEST(Kernels, EveryParticleTakesTheSamePath) {
     for (auto kind : {IntegratorKind::rk4, IntegratorKind::heun, IntegratorKind::exponential}) {
         Scene scene;
         scene.numerics.integrator = kind;
-        const std::size_t n = 2 * kChunk + 19;  // two full chunks, then a short one
+        // Two full chunks, then a short one whose last block is padded.
+        const std::size_t n = 2 * kChunk + 19;
         const ParticleArrays s = step_copies(scene, n);
-        for (std::size_t i = 16; i < 2 * kChunk; ++i) {
+        for (std::size_t i = 16; i < n; ++i) {
             const std::size_t k = i % 16;
             ASSERT_EQ(s.x_end[i], s.x_end[k]) << "particle " << i;
             ASSERT_EQ(s.y_end[i], s.y_end[k]) << "particle " << i;

@@ -873,6 +873,9 @@ const char* kSyntheticBench = R"({
     {"name": "Ratios/scaling_1e6_to_1e4/iterations:6/real_time", "run_type": "iteration",
      "real_time": 350, "time_unit": "ms", "N": 1000000, "small_per_s": 3.6e7,
      "large_per_s": 2.4e7, "cost_ratio": 1.5},
+    {"name": "Ratios/storage_sort/1000000/iterations:2/real_time", "run_type": "iteration",
+     "real_time": 9000, "time_unit": "ms", "N": 1000000, "sorted_per_s": 1.5e7,
+     "unsorted_per_s": 1.0e7, "sorted_to_unsorted": 1.5},
     {"name": "GroupRun_table1/timing:0/real_time", "run_type": "iteration", "real_time": 800,
      "time_unit": "ms", "N": 8}
   ]})";
@@ -965,6 +968,14 @@ TEST(BenchTargets, RatiosAgainstTheirTargets) {
                                          "against a sorted one, N = 10<sup>6</sup>");
     EXPECT_EQ(shuffled6.measured, "not measured");
     EXPECT_NE(shuffled6.note.find("skipped: the first step took 1.4 s"), std::string::npos);
+    const auto& sort6 = target_named(t,
+                                     "Storage sorted into x order every few steps against "
+                                     "never, from a shuffled start, N = 10<sup>6</sup>");
+    EXPECT_DOUBLE_EQ(sort6.value, 1.5);
+    EXPECT_FALSE(sort6.pass.has_value()) << "measured, with no target of its own";
+    EXPECT_NE(sort6.measured.find("15 M/s ÷ 10 M/s"), std::string::npos) << sort6.measured;
+    EXPECT_EQ(target_named(t, "from a shuffled start, N = 10<sup>5</sup>").measured,
+              "not measured");
     const auto& out = target_named(t, "Trajectory output (double)");
     EXPECT_NEAR(out.value, 0.004 / 1.818e-3, 1e-9);
     EXPECT_NE(out.note.find("2 MB per frame"), std::string::npos) << out.note;

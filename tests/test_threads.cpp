@@ -1,5 +1,6 @@
 // Results do not depend on the OpenMP thread count (issue "performance at scale": on 2
-// threads, results bitwise-identical to the one-thread run). A group at table 1's density
+// threads, results bitwise-identical to the one-thread run), nor on the order of the
+// particles in storage (storage_order.hpp). A group at table 1's density
 // (8 particles per 0.2123 m) is stepped on 1 and on 2 threads from the same start; the
 // states (x, y, u, v) must agree bit for bit and so must the contact counters and the
 // event log. On 2 threads the contacts run in two lanes (scheduler.hpp); the lanes' undo
@@ -62,8 +63,11 @@ struct Result {
     std::uint64_t lane_steps = 0, lane_fallbacks = 0;
 };
 
-// `steps` steps of the group on `threads` threads, statistics counting after the first 10.
-Result run(const Case& c, int threads, bool force_fallback = false) {
+// `steps` steps of the group on `threads` threads, statistics counting after the first 10,
+// the storage sorted into x order every `sort_interval` steps (storage_order.hpp; 0:
+// never). The states are returned by particle number, whatever slot each ended in.
+Result run(const Case& c, int threads, bool force_fallback = false,
+           std::uint32_t sort_interval = 16) {
 #ifdef _OPENMP
     const int saved = omp_get_max_threads();
     omp_set_num_threads(threads);
@@ -83,6 +87,7 @@ Result run(const Case& c, int threads, bool force_fallback = false) {
         st.v[i] = -0.3 + 0.6 * r(2);
     }
     e.scheduler().force_lane_fallback(force_fallback);
+    e.set_storage_sort_interval(sort_interval);
     std::vector<Event> events;
     for (int k = 0; k < c.steps; ++k) {
         e.step(std::uint64_t(k), k >= 10);
@@ -91,14 +96,18 @@ Result run(const Case& c, int threads, bool force_fallback = false) {
 #ifdef _OPENMP
     omp_set_num_threads(saved);
 #endif
-    return {st.x,
-            st.y,
-            st.u,
-            st.v,
-            e.contacts().counters(),
-            events,
-            e.contacts().lane_steps(),
-            e.contacts().lane_fallbacks()};
+    if (sort_interval > 0) {
+        EXPECT_GT(e.storage_sorts(), 0u);
+    }
+    const auto by_number = [&](const std::vector<double>& a) {
+        std::vector<double> out(a.size());
+        for (std::size_t k = 0; k < a.size(); ++k) out[std::size_t(st.id[k])] = a[k];
+        return out;
+    };
+    return {by_number(st.x),           by_number(st.y),
+            by_number(st.u),           by_number(st.v),
+            e.contacts().counters(),   events,
+            e.contacts().lane_steps(), e.contacts().lane_fallbacks()};
 }
 
 // The first index where two arrays differ in their bits, or -1.
@@ -130,7 +139,8 @@ long first_event_difference(const std::vector<Event>& a, const std::vector<Event
     return -1;
 }
 
-void expect_same(const Case& c, const Result& one, const Result& two) {
+void expect_same(const Case& c, const Result& one, const Result& two,
+                 const char* what = "1 thread vs 2 threads") {
     ASSERT_GT(one.counters.bed_impacts, 0u) << "the test needs contacts to mean anything";
     const std::pair<const char*, const std::vector<double>*> arrays[] = {
         {"x", &one.x}, {"y", &one.y}, {"u", &one.u}, {"v", &one.v}};
@@ -139,9 +149,9 @@ void expect_same(const Case& c, const Result& one, const Result& two) {
         const long i = first_difference(*arrays[a].second, *other[a]);
         EXPECT_EQ(i, -1) << arrays[a].first << " differs after " << c.steps
                          << " steps, first at particle " << i << ": "
-                         << (i >= 0 ? fmt::format("{:.17g} (1 thread) vs {:.17g} (2 threads)",
+                         << (i >= 0 ? fmt::format("{:.17g} vs {:.17g} ({})",
                                                   (*arrays[a].second)[std::size_t(i)],
-                                                  (*other[a])[std::size_t(i)])
+                                                  (*other[a])[std::size_t(i)], what)
                                     : "");
     }
     const ContactCounters &p = one.counters, &q = two.counters;
@@ -157,7 +167,7 @@ void expect_same(const Case& c, const Result& one, const Result& two) {
     EXPECT_TRUE(same_bits(p.max_momentum_error, q.max_momentum_error))
         << p.max_momentum_error << " vs " << q.max_momentum_error;
     EXPECT_EQ(first_event_difference(one.events, two.events), -1)
-        << one.events.size() << " events on 1 thread, " << two.events.size() << " on 2";
+        << one.events.size() << " events vs " << two.events.size() << " (" << what << ")";
 }
 
 class Threads : public ::testing::TestWithParam<Case> {};
@@ -192,6 +202,14 @@ TEST_P(Threads, LanesUndoneAndRunAgainGiveTheOneThreadBits) {
     }
     EXPECT_EQ(forced.lane_fallbacks, forced.lane_steps);
 #endif
+}
+
+// Sorting the storage into x order moves particles between slots and changes nothing
+// else: the same bits for every particle, by number, as storage never sorted.
+TEST_P(Threads, SortedStorageGivesTheUnsortedBits) {
+    const Case c = GetParam();
+    const Result unsorted = run(c, 1, false, 0), sorted = run(c, 1, false, 16);
+    expect_same(c, unsorted, sorted, "storage never sorted vs sorted every 16 steps");
 }
 
 // 20000: the issue's test size. 40003: above the current engine's parallel threshold

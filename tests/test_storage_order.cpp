@@ -1,0 +1,154 @@
+// The storage kept in x order (engine/storage_order.hpp): every per-particle array moves
+// with its particle, the engine's sort leaves the storage in x order with slot_of_id its
+// inverse, and the run file names particles by number whatever their slots. That a sorted
+// run gives the bits of an unsorted one, particle by particle, is in test_threads.cpp.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <numeric>
+#include <string>
+#include <vector>
+
+#include "engine/rng.hpp"
+#include "engine/run_file.hpp"
+#include "engine/simulation.hpp"
+#include "engine/storage_order.hpp"
+#include "test_util.hpp"
+
+using namespace bedload;
+
+namespace {
+
+constexpr double kTable1Density = 8 / 0.2123;  // particles per metre
+
+// A deterministic shuffle of 0 .. n-1.
+std::vector<std::uint32_t> shuffled(std::size_t n, std::uint64_t seed) {
+    std::vector<std::uint32_t> p(n);
+    std::iota(p.begin(), p.end(), 0u);
+    for (std::size_t i = n - 1; i > 0; --i) {
+        const auto j = std::size_t(random_at(seed, StreamDomain::placement, 0, i) * double(i + 1));
+        std::swap(p[i], p[std::min(j, i)]);
+    }
+    return p;
+}
+
+// Fills every array with values of its slot, distinct between arrays (array number a).
+void fill(ParticleArrays& s) {
+    int a = 0;
+    s.for_each_array([&](auto& array) {
+        using T = typename std::decay_t<decltype(array)>::value_type;
+        for (std::size_t k = 0; k < array.size(); ++k) array[k] = T((7 * k + 3 * a) % 251);
+        ++a;
+    });
+}
+
+}  // namespace
+
+TEST(StorageOrder, EveryArrayMovesWithItsParticle) {
+    const std::size_t n = 1000;
+    ParticleArrays before;
+    before.resize(n, true, true);  // the turbulence and rk45 arrays too
+    fill(before);
+    ParticleArrays after = before;
+    const std::vector<std::uint32_t> order = shuffled(n, 11);
+    Permutation permutation;
+    permutation.reserve(n);
+    after.for_each_array([&](auto& array) { permutation.apply(array, order); });
+    // Walk both in step: array a of `after` at slot k holds array a of `before` at order[k].
+    std::vector<std::vector<double>> moved, original;
+    after.for_each_array([&](auto& array) { moved.emplace_back(array.begin(), array.end()); });
+    before.for_each_array([&](auto& array) { original.emplace_back(array.begin(), array.end()); });
+    ASSERT_EQ(moved.size(), 19u);  // every array but slot_of_id (static_assert in state.hpp)
+    for (std::size_t a = 0; a < moved.size(); ++a) {
+        ASSERT_EQ(moved[a].size(), n) << "array " << a;
+        for (std::size_t k = 0; k < n; ++k)
+            ASSERT_EQ(moved[a][k], original[a][order[k]]) << "array " << a << ", slot " << k;
+    }
+}
+
+TEST(StorageOrder, TheEngineSortsAShuffledStorageIntoXOrder) {
+    const std::size_t n = 20000;
+    Scene s;
+    s.mode = Mode::group;
+    s.flow.tau_star = 0.16;
+    s.effects.particle_collisions = s.effects.periodic_x = true;
+    s.domain.length = double(n) / kTable1Density;
+    s.particles.count = int(n);
+    Engine e(s, StreamDomain::particle, n, *s.domain.length);
+    ASSERT_EQ(e.storage_sort_interval(), kStorageSortInterval);
+    auto& st = e.state();
+    const std::vector<std::uint32_t> place = shuffled(n, 5);  // slot i starts at place[i]
+    for (std::size_t i = 0; i < n; ++i) {
+        const auto r = [&](std::uint64_t j) { return random_at(5, StreamDomain::placement, i, j); };
+        st.x[i] = *s.domain.length * (double(place[i]) + 0.5) / double(n);
+        st.y[i] = 0.004 * (0.6 + 5.4 * r(0));
+        st.u[i] = 0.5 + 0.6 * r(1);
+        st.v[i] = -0.3 + 0.6 * r(2);
+    }
+    const auto out_of_order = [&] {
+        std::size_t count = 0;
+        for (std::size_t k = 0; k + 1 < n; ++k) count += st.x[k] > st.x[k + 1];
+        return double(count) / double(n);
+    };
+    EXPECT_GT(out_of_order(), 0.4);  // shuffled: about half
+    for (std::uint64_t k = 0; k < kStorageSortInterval; ++k) e.step(k, false);
+    ASSERT_EQ(e.storage_sorts(), 1u);
+    // Sorted one step ago (by that step's start x): only the step's overtakes remain.
+    EXPECT_LT(out_of_order(), 0.01);
+    for (std::size_t k = 0; k < n; ++k) ASSERT_EQ(st.slot_of_id[std::size_t(st.id[k])], k);
+    std::vector<std::uint64_t> ids(st.id.begin(), st.id.end());
+    std::sort(ids.begin(), ids.end());
+    for (std::size_t k = 0; k < n; ++k) ASSERT_EQ(ids[k], k);  // a permutation of the numbers
+}
+
+TEST(StorageOrder, SmallSystemsAndRunsWithoutCollisionsAreNeverSorted) {
+    Scene s;
+    s.mode = Mode::group;
+    s.effects.particle_collisions = s.effects.periodic_x = true;
+    s.domain.length = 1.0;
+    const Engine small(s, StreamDomain::particle, kStorageSortMin - 1, 1.0);
+    EXPECT_EQ(small.storage_sort_interval(), 0u);
+    s.effects.particle_collisions = false;  // no broad phase, no order to sort into
+    Engine no_pairs(s, StreamDomain::particle, kStorageSortMin, 1.0);
+    EXPECT_EQ(no_pairs.storage_sort_interval(), 0u);
+    no_pairs.set_storage_sort_interval(8);
+    EXPECT_EQ(no_pairs.storage_sort_interval(), 0u);
+}
+
+TEST(StorageOrder, RunFileFramesNameParticlesByNumberWhateverTheirSlots) {
+    const std::size_t n = 40;
+    Scene s;
+    s.mode = Mode::group;
+    s.effects.particle_collisions = s.effects.periodic_x = true;
+    s.domain.length = 1.0;
+    s.particles.count = int(n);
+    s.output.particles = {3, 17, 38};
+    ParticleArrays st;
+    st.resize(n);
+    const std::vector<std::uint32_t> number = shuffled(n, 3);  // slot k holds number[k]
+    for (std::size_t k = 0; k < n; ++k) {
+        st.id[k] = number[k];
+        st.slot_of_id[number[k]] = std::uint32_t(k);
+        st.x[k] = 0.01 * double(number[k]);
+        st.y[k] = 0.004 + 1e-5 * double(number[k]);
+    }
+    const test::TempDir dir;
+    const std::string path = dir / "slots.h5";
+    std::string part;
+    {
+        RunFileWriter w(path);
+        w.begin(s, n, s.domain.length, nullptr, derive(s));
+        w.frame(0.0, st);
+        const Physics p(s);
+        w.block(Statistics(s, p.mass, n, 1.0), 1);
+        part = w.part_path();
+    }
+    RunFileReader r(part);
+    const Trajectories t = r.trajectories();
+    ASSERT_EQ(t.frames(), 1u);
+    ASSERT_EQ(t.particles, (std::vector<int>{3, 17, 38}));
+    for (std::size_t m = 0; m < t.count(); ++m) {
+        EXPECT_EQ(t.x[m], 0.01 * double(t.particles[m]));
+        EXPECT_EQ(t.y[m], 0.004 + 1e-5 * double(t.particles[m]));
+    }
+}
