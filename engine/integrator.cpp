@@ -1,6 +1,7 @@
 #include "engine/integrator.hpp"
 
 #include <atomic>
+#include <type_traits>
 
 #include "engine/forces.hpp"
 #include "engine/parallel.hpp"
@@ -22,19 +23,23 @@ inline void step_particle(const Accel& accel, const Rk45Control& c, double fu, d
     }
 }
 
-// Particles per call of advance_block: a fixed trip count, a multiple of every build's
+// Particles per call of advance_block: fixed trip counts, multiples of every build's
 // vector width. With a trip count known only at run time GCC 12 sent a short loop (under
 // 64 particles: the padded last block, a short last chunk) to its scalar copy, whose log
 // differs from the vector one in the last bit, so a particle's bits depended on its slot
-// in the arrays, which the sort of the storage changes (storage_order.hpp). 256 rather
-// than 64: the call per block cost the cheap gravity-only kernel ~15 % at 64.
+// in the arrays, which the sort of the storage changes (storage_order.hpp). Blocks of 256
+// (the call per block of 64 cost the cheap gravity-only kernel ~15 %); what is left over
+// goes in blocks of 64, the last one padded (a block of one vector, 8, ran in other bits:
+// GCC unrolls so short a loop instead of vectorising it).
 inline constexpr std::size_t kKernelBlock = 256;
-static_assert(kKernelBlock % kSimdLanes == 0 && kChunk % kKernelBlock == 0);
+inline constexpr std::size_t kKernelTail = 64;
+static_assert(kKernelBlock % kKernelTail == 0 && kKernelTail % kSimdLanes == 0 &&
+              kChunk % kKernelBlock == 0);
 
-// One block of kKernelBlock particles through a fixed step, as one vector loop calling
-// libmvec's log; every particle of every block runs the very same instructions (noipa:
-// no clone of it is specialised for one caller).
-template <IntegratorKind Kind, bool Turbulence, class Accel>
+// One block of Count particles through a fixed step, as one vector loop calling libmvec's
+// log; every particle of every block runs the same vector arithmetic (noipa: no clone of
+// it is specialised for one caller; Kernels.EveryParticleTakesTheSamePath checks).
+template <IntegratorKind Kind, bool Turbulence, std::size_t Count, class Accel>
 [[gnu::noipa]] std::size_t advance_block(const Accel accel, double dt, const double* __restrict x,
                                          const double* __restrict y, const double* __restrict u,
                                          const double* __restrict v, const double* __restrict fu,
@@ -42,9 +47,10 @@ template <IntegratorKind Kind, bool Turbulence, class Accel>
                                          const std::uint8_t* __restrict resting,
                                          double* __restrict xe, double* __restrict ye,
                                          double* __restrict ue, double* __restrict ve) {
+    static_assert(Count % kSimdLanes == 0);
     double diverged = 0.0;  // a double: GCC 12 vectorises this reduction, not an integer one
 #pragma omp simd simdlen(kSimdLanes) reduction(+ : diverged)
-    for (std::size_t k = 0; k < kKernelBlock; ++k) {
+    for (std::size_t k = 0; k < Count; ++k) {
         double xi = x[k], yi = y[k], ui = u[k], vi = v[k];
         double fui = 0.0, fvi = 0.0;
         if constexpr (Turbulence) fui = fu[k], fvi = fv[k];
@@ -89,24 +95,31 @@ struct Kernel {
             (void)c;
             const double* fu = Turbulence ? s.fluct_u.data() : nullptr;
             const double* fv = Turbulence ? s.fluct_v.data() : nullptr;
-            const std::size_t full = n / kKernelBlock, in_blocks = full * kKernelBlock;
+            const auto block = [&](auto count, std::size_t o) {  // particles [o, o + count)
+                return advance_block<Kind, Turbulence, decltype(count)::value>(
+                    accel, dt, &s.x[o], &s.y[o], &s.u[o], &s.v[o], fu ? fu + o : nullptr,
+                    fv ? fv + o : nullptr, &s.resting[o], &s.x_end[o], &s.y_end[o], &s.u_end[o],
+                    &s.v_end[o]);
+            };
+            using Large = std::integral_constant<std::size_t, kKernelBlock>;
+            using Tail = std::integral_constant<std::size_t, kKernelTail>;
+            const std::size_t in_blocks = n / kKernelBlock * kKernelBlock;
+            const std::size_t in_tails = n / kKernelTail * kKernelTail;
             std::atomic<std::size_t> diverged{0};
             for_chunks(in_blocks, [&](std::size_t first, std::size_t last) {
                 std::size_t lost = 0;
-                for (std::size_t o = first; o < last; o += kKernelBlock)
-                    lost += advance_block<Kind, Turbulence>(
-                        accel, dt, &s.x[o], &s.y[o], &s.u[o], &s.v[o], fu ? fu + o : nullptr,
-                        fv ? fv + o : nullptr, &s.resting[o], &s.x_end[o], &s.y_end[o], &s.u_end[o],
-                        &s.v_end[o]);
+                for (std::size_t o = first; o < last; o += kKernelBlock) lost += block(Large{}, o);
                 diverged += lost;
             });
-            const std::size_t rest = n - in_blocks;
+            for (std::size_t o = in_blocks; o < in_tails; o += kKernelTail)
+                diverged += block(Tail{}, o);
+            const std::size_t rest = n - in_tails;
             if (rest > 0) {
                 // The last, partial block, padded with resting particles one d above the bed.
-                alignas(64) double in[6][kKernelBlock] = {}, out[4][kKernelBlock];
-                std::uint8_t resting[kKernelBlock];
-                for (std::size_t k = 0; k < kKernelBlock; ++k) {
-                    const std::size_t i = in_blocks + k;
+                alignas(64) double in[6][kKernelTail] = {}, out[4][kKernelTail];
+                std::uint8_t resting[kKernelTail];
+                for (std::size_t k = 0; k < kKernelTail; ++k) {
+                    const std::size_t i = in_tails + k;
                     const bool real = k < rest;
                     in[0][k] = real ? s.x[i] : 0.0;
                     in[1][k] = real ? s.y[i] : p.d;
@@ -118,11 +131,11 @@ struct Kernel {
                     }
                     resting[k] = real ? s.resting[i] : 1;
                 }
-                diverged +=
-                    advance_block<Kind, Turbulence>(accel, dt, in[0], in[1], in[2], in[3], in[4],
-                                                    in[5], resting, out[0], out[1], out[2], out[3]);
+                diverged += advance_block<Kind, Turbulence, kKernelTail>(
+                    accel, dt, in[0], in[1], in[2], in[3], in[4], in[5], resting, out[0], out[1],
+                    out[2], out[3]);
                 for (std::size_t k = 0; k < rest; ++k) {
-                    const std::size_t i = in_blocks + k;
+                    const std::size_t i = in_tails + k;
                     s.x_end[i] = out[0][k];
                     s.y_end[i] = out[1][k];
                     s.u_end[i] = out[2][k];
