@@ -55,8 +55,8 @@ Engine::Engine(const Scene& scene, StreamDomain domain, std::size_t n, double le
     scheduler_.set_dynamics(dynamics_);
     events_.reserve(256 + n / 8);  // a step's events; see ContactScheduler::reserve
     scheduler_.reserve(n);
-    const bool sorted_pays = n >= kStorageSortMin && scene.effects.particle_collisions;
-    set_storage_sort_interval(sorted_pays ? kStorageSortInterval : 0);
+    const bool sorting_pays = n >= kStorageSortMin && scene.effects.particle_collisions;
+    set_storage_sort_interval(sorting_pays ? kStorageSortInterval : 0);
 }
 
 void Engine::set_storage_sort_interval(std::uint32_t steps) {

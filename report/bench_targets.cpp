@@ -263,7 +263,8 @@ std::vector<BenchTarget> bench_targets(const Bench& b) {
                             pow10(n)),
                 b.find("Step/full_physics_shuffled", n), b.find(full, n),
                 "Step/full_physics_shuffled", n, full, n, false, "—", std::nullopt, std::nullopt,
-                "≈ 1 when a sorted start's memory layout is no advantage");
+                "≈ 1: the engine sorts its storage into x order every few steps "
+                "(engine/storage_order.hpp)");
     for (long long n : {kN5, kN6})
         t.counter(fmt::format("Storage sorted into x order every few steps against never, from a "
                               "shuffled start, N = {}, interleaved (throughput)",
