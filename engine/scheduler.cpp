@@ -256,14 +256,9 @@ void ContactScheduler::schedule_pair(const ParticleArrays& s,
     if (paper_mode_ && !approaching(si.velocity(r), sj.velocity(r), normal)) return;
     // The roles in the collision by particle number, not by slot: the response is not
     // bitwise symmetric in them, and a sort of the storage changes the slots.
-    const auto id_i = std::uint32_t(s.id[i]), id_j = std::uint32_t(s.id[j]);
-    const bool i_first = id_i < id_j;
-    Candidate c{
-        r, 1, i_first ? i : j, i_first ? j : i, i_first ? id_i : id_j, i_first ? id_j : id_i, 0,
-        0, {}};
-    c.version_i = version(c.i);
-    c.version_j = version(c.j);
-    out.push_back(c);
+    if (s.id[j] < s.id[i]) std::swap(i, j);
+    out.push_back(Candidate{
+        r, 1, i, j, std::uint32_t(s.id[i]), std::uint32_t(s.id[j]), version(i), version(j), {}});
 }
 
 void ContactScheduler::schedule_particle(Lane& L, ParticleArrays& s, std::uint32_t i) {
