@@ -38,6 +38,30 @@ inline std::size_t chunks(std::size_t n) {
     return (n + kChunk - 1) / kChunk;
 }
 
+inline int team_size() {
+#ifdef _OPENMP
+    return omp_get_num_threads();
+#else
+    return 1;
+#endif
+}
+
+// The chunks of thread t of a team of `threads`: [first_chunk(t), first_chunk(t + 1)),
+// contiguous (a thread keeps its particles from one stage to the next), split where a
+// chunk's centre passes t n / threads. `schedule(static)` splits by chunk count, and at
+// N = 1e5 (24 full chunks and a short one) gave one thread 13 full chunks and the other
+// 12 and the short one: 53 % of the work, not 51 %.
+inline std::size_t first_chunk(std::size_t t, std::size_t threads, std::size_t n) {
+    const std::size_t count = chunks(n);
+    if (t >= threads) return count;
+    const std::size_t target = t * n / threads;  // exact: t n < 2^64 for any N here
+    std::size_t c = 0;
+    // centre(c) = first + (last - first) / 2, increasing in c.
+    while (c < count && 2 * c * kChunk + (std::min(n, (c + 1) * kChunk) - c * kChunk) < 2 * target)
+        ++c;
+    return c;
+}
+
 // Runs body(first, last) over the fixed chunks of [0, n), on the threads when n is
 // large. Small systems never enter a parallel region (forking a team of one still costs
 // microseconds).
@@ -72,10 +96,13 @@ void for_chunks(std::size_t n, Body&& body) {
         return;
     }
     ChunkErrors errors;
-#pragma omp parallel for schedule(static)
-    for (std::ptrdiff_t c = 0; c < count; ++c)
-        errors.run(
-            c, [&] { body(std::size_t(c) * kChunk, std::min(n, std::size_t(c + 1) * kChunk)); });
+#pragma omp parallel
+    {
+        const auto t = std::size_t(thread_id()), threads = std::size_t(team_size());
+        const std::size_t end = first_chunk(t + 1, threads, n);
+        for (std::size_t c = first_chunk(t, threads, n); c < end; ++c)
+            errors.run(std::ptrdiff_t(c), [&] { body(c * kChunk, std::min(n, (c + 1) * kChunk)); });
+    }
     errors.rethrow();
 }
 
@@ -92,12 +119,15 @@ double max_over_chunks(std::size_t n, double init, Body&& body) {
         return best;
     }
     ChunkErrors errors;
-#pragma omp parallel for schedule(static) reduction(max : best)
-    for (std::ptrdiff_t c = 0; c < count; ++c)
-        errors.run(c, [&] {
-            best = std::max(
-                best, body(std::size_t(c) * kChunk, std::min(n, std::size_t(c + 1) * kChunk)));
-        });
+#pragma omp parallel reduction(max : best)
+    {
+        const auto t = std::size_t(thread_id()), threads = std::size_t(team_size());
+        const std::size_t end = first_chunk(t + 1, threads, n);
+        for (std::size_t c = first_chunk(t, threads, n); c < end; ++c)
+            errors.run(std::ptrdiff_t(c), [&] {
+                best = std::max(best, body(c * kChunk, std::min(n, (c + 1) * kChunk)));
+            });
+    }
     errors.rethrow();
     return best;
 }

@@ -694,8 +694,10 @@ void ContactScheduler::finish_step(ParticleArrays& s) {
     std::swap(s.y, s.y_end);
     std::swap(s.u, s.u_end);
     std::swap(s.v, s.v_end);
-    for (std::size_t l = 0; l < active_lanes_; ++l) {
-        Lane& L = lanes_[l];
+    // Each lane's particles are its own: each lane's thread writes them back.
+#pragma omp parallel for schedule(static, 1) num_threads(int(active_lanes_)) if (active_lanes_ > 1)
+    for (std::ptrdiff_t l = 0; l < std::ptrdiff_t(active_lanes_); ++l) {
+        Lane& L = lanes_[std::size_t(l)];
         for (std::uint32_t i : L.touched) {
             const Segment& sg = L.paths[std::size_t(path_of_[i] & kIndexMask)].seg;
             const Vec2 p = sg.position(1.0), vel = sg.velocity(1.0);

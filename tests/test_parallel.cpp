@@ -1,9 +1,13 @@
 // engine/parallel.hpp: an error inside a parallel chunk reaches the caller (an exception
-// may not leave an OpenMP region), and it is the first chunk's, whatever the threads.
+// may not leave an OpenMP region), and it is the first chunk's, whatever the threads;
+// the threads' shares of the chunks.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "engine/parallel.hpp"
 
@@ -48,3 +52,23 @@ TEST(Parallel, TheFirstChunksErrorReachesTheCaller) {
 }
 
 }  // namespace
+
+// The threads' shares of the chunks: contiguous, every chunk once, and balanced to within
+// one chunk by particles (not by chunk count: at N = 1e5 the short last chunk goes with
+// the second half).
+TEST(Parallel, TheThreadsSharesAreContiguousAndBalanced) {
+    for (const std::size_t n : {std::size_t(1), kChunk, 4 * kChunk, 100000ul, 1000000ul, 1234567ul})
+        for (const std::size_t threads : {1ul, 2ul, 3ul, 8ul}) {
+            SCOPED_TRACE(testing::Message() << "N = " << n << ", " << threads << " threads");
+            EXPECT_EQ(first_chunk(0, threads, n), 0u);
+            EXPECT_EQ(first_chunk(threads, threads, n), chunks(n));
+            for (std::size_t t = 0; t < threads; ++t) {
+                const std::size_t first = std::min(n, first_chunk(t, threads, n) * kChunk);
+                const std::size_t last = std::min(n, first_chunk(t + 1, threads, n) * kChunk);
+                ASSERT_LE(first, last);
+                const double share = double(last - first), fair = double(n) / double(threads);
+                EXPECT_LE(std::abs(share - fair), double(kChunk)) << "thread " << t;
+            }
+        }
+    EXPECT_EQ(first_chunk(1, 2, 100000), 12u);  // 12 chunks and 13 (the short one)
+}
