@@ -134,32 +134,16 @@ std::vector<CheckResult> run_hard_case(const HardCase& c, bool long_version) {
     }
 
     std::optional<Prerun> prerun;
-    Scene eff = resolve_scene(scene, prerun);
-    if (eff.mode == Mode::group && eff.particles.initial.empty())
-        eff.particles.initial = place_group(eff, *prerun, eff.run.seed);
+    const Scene eff = resolve_scene(scene, prerun);
     const std::size_t n = eff.mode == Mode::group ? std::size_t(*eff.particles.count) : 1;
-    const double d = eff.sediment.diameter;
     Engine e(eff, StreamDomain::particle, n, eff.domain.length.value_or(0.0));
-    auto& s = e.state();
-    if (!eff.particles.initial.empty()) {
-        for (std::size_t i = 0; i < n; ++i) {
-            s.x[i] = eff.particles.initial[i].x;
-            s.y[i] = eff.particles.initial[i].y;
-            s.u[i] = eff.particles.initial[i].u;
-            s.v[i] = eff.particles.initial[i].v;
-            s.wraps[i] = e.periodic().wrap(s.x[i]);
-        }
-    } else {
-        s.resting[0] = 1;
-        s.y[0] = eff.particles.pickup_y_d * d;
+    try {
+        start_particles(eff, prerun ? &*prerun : nullptr, e);  // as `run` starts
+    } catch (const InputError& err) {
+        throw InputError(fmt::format("{}: {}", c.scene_path, err.what()));
     }
-    if (eff.effects.particle_collisions)  // as `run` does: overlapping starts are an input error
-        for (std::size_t i = 0; i < n; ++i)
-            for (std::size_t j = i + 1; j < n; ++j)
-                if (std::hypot(wrapped_dx(e.periodic(), s.x[i], s.x[j]), s.y[i] - s.y[j]) <
-                    d * (1.0 - 1e-9))
-                    throw InputError(fmt::format("{}: particles {} and {} overlap at the start",
-                                                 c.scene_path, i, j));
+    auto& s = e.state();
+    const double d = eff.sediment.diameter;
     const double m = e.physics().mass;
     auto momentum = [&](double& px, double& py, double& scale) {
         px = py = scale = 0;

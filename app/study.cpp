@@ -234,34 +234,6 @@ HopRecord run_hops(const Scene& sc, int count) {
                                          rec.contact_x_d.size(), count, t_cap));
 }
 
-std::vector<InitialState> place_group(const Scene& sc, const Prerun& pre, std::uint64_t seed) {
-    const std::size_t n = std::size_t(*sc.particles.count);
-    const double d = sc.sediment.diameter, length = *sc.domain.length;
-    std::vector<InitialState> out(n);
-    for (std::size_t i = 0; i < n; ++i) {
-        std::uint64_t draws = 0;
-        Stream rng{seed, StreamDomain::placement, i, &draws};
-        bool placed = false;
-        for (int attempt = 0; attempt < 1000 && !placed; ++attempt) {
-            const auto k = std::min(pre.samples.size() - 1,
-                                    std::size_t(rng.uniform() * double(pre.samples.size())));
-            out[i] = {length * (double(i) + rng.uniform()) / double(n), pre.samples[k].y,
-                      pre.samples[k].u, pre.samples[k].v};
-            placed = true;
-            for (std::size_t j = 0; j < i && placed; ++j) {
-                double dx = out[i].x - out[j].x;
-                dx -= length * std::nearbyint(dx / length);
-                placed = std::hypot(dx, out[i].y - out[j].y) >= d;
-            }
-        }
-        if (!placed)
-            throw InputError(
-                fmt::format("cannot place {} particles without overlap in L = {:.4g} m for seed {}",
-                            n, length, seed));
-    }
-    return out;
-}
-
 namespace {
 
 struct Point {
@@ -289,19 +261,7 @@ Scene with_numerics(const Scene& base, IntegratorKind k, double dt, CollisionTim
 SeedStatistics run_seed(const Scene& sc, double t_end, double spin_up, double* wall, double* cpu) {
     const std::size_t n = sc.mode == Mode::group ? std::size_t(*sc.particles.count) : 1;
     Engine e(sc, StreamDomain::particle, n, sc.domain.length.value_or(0.0));
-    auto& s = e.state();
-    if (!sc.particles.initial.empty()) {
-        for (std::size_t i = 0; i < n; ++i) {
-            s.x[i] = sc.particles.initial[i].x;
-            s.y[i] = sc.particles.initial[i].y;
-            s.u[i] = sc.particles.initial[i].u;
-            s.v[i] = sc.particles.initial[i].v;
-            s.wraps[i] = e.periodic().wrap(s.x[i]);
-        }
-    } else {
-        s.resting[0] = 1;
-        s.y[0] = 0.5 * sc.sediment.diameter;
-    }
+    start_particles(sc, nullptr, e);  // the caller's states, or a single pick-up
     const double dt = sc.numerics.dt;
     const auto total = std::uint64_t(std::llround(t_end / dt));
     const auto spin = std::uint64_t(std::llround(spin_up / dt));

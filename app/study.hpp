@@ -113,10 +113,6 @@ StudyResult run_accuracy_study(const StudyConfig& config,
 // DIR/accuracy.json, DIR/accuracy.csv and DIR/summary.json; returns the summary text.
 std::string write_study(const StudyResult& result, const std::string& dir);
 
-// Spec 1.6 step 3 for one seed: x spread over [0, L) without overlap, states drawn from
-// the pre-run; the scene's N and L are resolved.
-std::vector<InitialState> place_group(const Scene& sc, const Prerun& pre, std::uint64_t seed);
-
 // Statistics helpers, exposed for tests.
 double student_t_975(double dof);
 // Least-squares slope of log(err) against log(dt).

@@ -646,6 +646,22 @@ void ContactScheduler::check_contact_budget(std::uint64_t processed, std::size_t
             budget, t0_, scene_.numerics.max_contacts_per_particle));
 }
 
+void ContactScheduler::prefetch_neighbours(const ParticleArrays& s, std::uint32_t i) const {
+    // The fields that the pair test after a contact reads first (schedule_pair) of the
+    // particles on either side of i in x: the nearest that for_each_near finds.
+    const std::size_t n = broad_.size();
+    if (i >= n || n < 2) return;
+    const std::size_t k = broad_.place(i);
+    for (const std::size_t m : {k == 0 ? n - 1 : k - 1, k + 1 == n ? 0 : k + 1}) {
+        const std::uint32_t j = broad_.order()[m];
+        prefetch(&s.x[j]);
+        prefetch(&s.x_end[j]);
+        prefetch(&s.y_end[j]);
+        prefetch(&s.resting[j]);
+        prefetch(&path_of_[j]);
+    }
+}
+
 void ContactScheduler::run_lane(Lane& L, ParticleArrays& s) {
     const std::uint64_t budget = contact_budget(s.size());
     HeapKey key;
@@ -667,6 +683,8 @@ void ContactScheduler::run_lane(Lane& L, ParticleArrays& s) {
         }
         if (L.initial_next + kPrefetchAhead < L.initial.size())
             broad_.prefetch_near(L.initial[L.initial_next + kPrefetchAhead].i);
+        if (pairs_on_ && L.initial_next + kPrefetchAhead / 2 < L.initial.size())
+            prefetch_neighbours(s, L.initial[L.initial_next + kPrefetchAhead / 2].i);
         const Candidate c = L.pool[key.slot];
 
         if (c.version_i != version(c.i) || c.version_j != version(c.j)) continue;  // stale
@@ -694,10 +712,7 @@ void ContactScheduler::finish_step(ParticleArrays& s) {
     std::swap(s.y, s.y_end);
     std::swap(s.u, s.u_end);
     std::swap(s.v, s.v_end);
-    // Each lane's particles are its own: each lane's thread writes them back.
-#pragma omp parallel for schedule(static, 1) num_threads(int(active_lanes_)) if (active_lanes_ > 1)
-    for (std::ptrdiff_t l = 0; l < std::ptrdiff_t(active_lanes_); ++l) {
-        Lane& L = lanes_[std::size_t(l)];
+    const auto write_back = [&](Lane& L) {
         for (std::uint32_t i : L.touched) {
             const Segment& sg = L.paths[std::size_t(path_of_[i] & kIndexMask)].seg;
             const Vec2 p = sg.position(1.0), vel = sg.velocity(1.0);
@@ -709,7 +724,17 @@ void ContactScheduler::finish_step(ParticleArrays& s) {
         }
         L.touched.clear();
         L.paths.clear();
+    };
+    if (active_lanes_ == 1) {
+        // No parallel region, not even with an `if` clause: a team of one still costs
+        // microseconds, which the table-1 group run (8 particles) paid at every step.
+        write_back(lanes_[0]);
+        return;
     }
+    // Each lane's particles are its own: each lane's thread writes them back.
+#pragma omp parallel for schedule(static, 1) num_threads(int(active_lanes_))
+    for (std::ptrdiff_t l = 0; l < std::ptrdiff_t(active_lanes_); ++l)
+        write_back(lanes_[std::size_t(l)]);
 }
 
 void ContactScheduler::leave_patches(ParticleArrays& s, std::size_t first, std::size_t last) const {

@@ -200,6 +200,7 @@ class ContactScheduler {
     void apply_pair(Lane& L, ParticleArrays& s, const Candidate& c, const HeapKey& key);
     // The contacts of lane L in time order.
     void run_lane(Lane& L, ParticleArrays& s);
+    void prefetch_neighbours(const ParticleArrays& s, std::uint32_t i) const;
     // numerics.max_contacts_per_particle times n, for the whole step; throws past it.
     std::uint64_t contact_budget(std::size_t n) const;
     void check_contact_budget(std::uint64_t processed, std::size_t n) const;

@@ -2,9 +2,13 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <optional>
+#include <stdexcept>
+#include <utility>
 
 #include "engine/parallel.hpp"
 #include "engine/run_file.hpp"
@@ -235,67 +239,105 @@ Scene resolve_scene(const Scene& scene, std::optional<Prerun>& prerun, const Run
 
 namespace {
 
-void place_explicit(const Scene& sc, ParticleArrays& s, const PeriodicX& periodic) {
+// Spec 3: starting states may not overlap (with collisions on). Sorted by x, each particle
+// is checked against those within d ahead of it, periodic images included; the first pair
+// in the order of the numbers is named.
+void check_no_overlap(const Scene& sc, const ParticleArrays& s, const PeriodicX& periodic) {
     const double d = sc.sediment.diameter;
-    const auto& init = sc.particles.initial;
-    for (std::size_t i = 0; i < init.size(); ++i) {
-        s.x[i] = init[i].x;
-        s.y[i] = init[i].y;
-        s.u[i] = init[i].u;
-        s.v[i] = init[i].v;
-        s.wraps[i] = periodic.wrap(s.x[i]);
-    }
-    if (!sc.effects.particle_collisions) return;
-    for (std::size_t i = 0; i < init.size(); ++i)
-        for (std::size_t j = i + 1; j < init.size(); ++j) {
+    const std::size_t n = s.size();
+    std::vector<std::uint32_t> by_x(n);
+    for (std::size_t i = 0; i < n; ++i) by_x[i] = std::uint32_t(i);
+    std::sort(by_x.begin(), by_x.end(), [&](std::uint32_t a, std::uint32_t b) {
+        return s.x[a] < s.x[b] || (s.x[a] == s.x[b] && a < b);
+    });
+    const double length = periodic.enabled ? periodic.length : 0.0;
+    std::optional<std::pair<std::size_t, std::size_t>> first;
+    double first_dist = 0.0;
+    for (std::size_t k = 0; k < n; ++k)
+        for (std::size_t step = 1; step < n; ++step) {
+            const std::size_t m = k + step < n ? k + step : k + step - n;
+            if (k + step >= n && !periodic.enabled) break;
+            const std::uint32_t i = by_x[k], j = by_x[m];
+            const double ahead = s.x[j] + (k + step >= n ? length : 0.0) - s.x[i];
+            if (ahead >= d) break;
             const double dx = s.x[i] - s.x[j] - periodic.image_shift(s.x[i], s.x[j]);
             const double dy = s.y[i] - s.y[j];
             const double dist = std::sqrt(dx * dx + dy * dy);
-            if (dist < d * (1.0 - 1e-9))
-                throw InputError(
-                    fmt::format("particles.initial: particles {} and {} overlap (centre distance "
-                                "{:.4g} d < 1 d)",
-                                i, j, dist / d));
+            const std::pair<std::size_t, std::size_t> pair{std::min(i, j), std::max(i, j)};
+            if (dist < d * (1.0 - 1e-9) && (!first || pair < *first))
+                first = pair, first_dist = dist;
         }
+    if (first)
+        throw InputError(fmt::format(
+            "particles.initial: particles {} and {} overlap (centre distance {:.4g} d < 1 d)",
+            first->first, first->second, first_dist / d));
 }
 
-void place_from_prerun(const Scene& sc, const Prerun& pre, ParticleArrays& s, double length) {
-    const std::size_t n = s.size();
-    const double d = sc.sediment.diameter;
+}  // namespace
+
+std::vector<InitialState> place_group(const Scene& sc, const Prerun& pre, std::uint64_t seed) {
+    // Particle i in the i-th n-th of L, at a state drawn from the pre-run's samples;
+    // redrawn while it overlaps an earlier one (those lie to its left, and the first
+    // ones across the periodic boundary to its right).
+    const std::size_t n = std::size_t(*sc.particles.count);
+    const double d = sc.sediment.diameter, length = *sc.domain.length;
     const auto& samples = pre.samples;
+    std::vector<InitialState> out(n);
     auto overlaps = [&](std::size_t i) {
-        for (std::size_t j = i; j-- > 0;) {  // earlier particles lie to the left
-            if (s.x[i] - s.x[j] >= d) break;
-            if (std::hypot(s.x[i] - s.x[j], s.y[i] - s.y[j]) < d) return true;
+        for (std::size_t j = i; j-- > 0;) {
+            if (out[i].x - out[j].x >= d) break;
+            if (std::hypot(out[i].x - out[j].x, out[i].y - out[j].y) < d) return true;
         }
-        for (std::size_t j = 0; j < i; ++j) {  // across the periodic boundary
-            if (s.x[j] + length - s.x[i] >= d) break;
-            if (std::hypot(s.x[j] + length - s.x[i], s.y[i] - s.y[j]) < d) return true;
+        for (std::size_t j = 0; j < i; ++j) {
+            if (out[j].x + length - out[i].x >= d) break;
+            if (std::hypot(out[j].x + length - out[i].x, out[i].y - out[j].y) < d) return true;
         }
         return false;
     };
     for (std::size_t i = 0; i < n; ++i) {
         std::uint64_t draws = 0;
-        Stream rng{sc.run.seed, StreamDomain::placement, i, &draws};
+        Stream rng{seed, StreamDomain::placement, i, &draws};
         bool placed = false;
         for (int attempt = 0; attempt < 1000 && !placed; ++attempt) {
-            s.x[i] = length * (double(i) + rng.uniform()) / double(n);
+            out[i].x = length * (double(i) + rng.uniform()) / double(n);
             const auto k =
                 std::min(samples.size() - 1, std::size_t(rng.uniform() * double(samples.size())));
-            s.y[i] = samples[k].y;
-            s.u[i] = samples[k].u;
-            s.v[i] = samples[k].v;
+            out[i].y = samples[k].y;
+            out[i].u = samples[k].u;
+            out[i].v = samples[k].v;
             placed = !overlaps(i);
         }
         if (!placed)
             throw InputError(
                 fmt::format("cannot place {} particles without overlap in L = {:.4g} m "
-                            "(gave up at particle {}); lengthen the domain",
-                            n, length, i));
+                            "(gave up at particle {}, seed {}); lengthen the domain",
+                            n, length, i, seed));
     }
+    return out;
 }
 
-}  // namespace
+void start_particles(const Scene& sc, const Prerun* pre, Engine& engine) {
+    ParticleArrays& s = engine.state();
+    if (sc.particles.initial.empty() && sc.mode == Mode::single) {
+        s.resting[0] = 1;  // a pick-up from the bed at x = 0
+        s.y[0] = 0.5 * sc.sediment.diameter;
+        return;
+    }
+    const bool given = !sc.particles.initial.empty();
+    if (!given && !pre) throw std::logic_error("start_particles: a group needs its pre-run");
+    const std::vector<InitialState> placed =
+        given ? std::vector<InitialState>{} : place_group(sc, *pre, sc.run.seed);
+    const std::vector<InitialState>& init = given ? sc.particles.initial : placed;
+    for (std::size_t i = 0; i < init.size(); ++i) {
+        s.x[i] = init[i].x;
+        s.y[i] = init[i].y;
+        s.u[i] = init[i].u;
+        s.v[i] = init[i].v;
+        s.wraps[i] = engine.periodic().wrap(s.x[i]);
+    }
+    // Placed states keep apart by construction; given ones are checked.
+    if (given && sc.effects.particle_collisions) check_no_overlap(sc, s, engine.periodic());
+}
 
 RunOutcome simulate(const Scene& scene, RunFileWriter* writer, const RunControl& control) {
     const auto wall0 = Clock::now();
@@ -311,15 +353,8 @@ RunOutcome simulate(const Scene& scene, RunFileWriter* writer, const RunControl&
 
     Engine engine(sc, StreamDomain::particle, out.n, out.length.value_or(0.0),
                   control.all_pairs_broad_phase);
-    auto& s = engine.state();
-    if (!sc.particles.initial.empty()) {
-        place_explicit(sc, s, engine.periodic());
-    } else if (sc.mode == Mode::single) {
-        s.resting[0] = 1;  // a pick-up from the bed at x = 0
-        s.y[0] = 0.5 * sc.sediment.diameter;
-    } else {
-        place_from_prerun(sc, *prerun, s, *out.length);
-    }
+    start_particles(sc, prerun ? &*prerun : nullptr, engine);
+    const ParticleArrays& s = engine.state();
 
     if (writer) writer->begin(sc, out.n, out.length, prerun ? &*prerun : nullptr, engine.derived());
     const StepPlan plan(sc, sc.run.t_end);

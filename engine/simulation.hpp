@@ -119,6 +119,13 @@ Prerun run_prerun(const Scene& scene, const RunControl& control = {});
 Scene resolve_scene(const Scene& scene, std::optional<Prerun>& prerun,
                     const RunControl& control = {});
 
+// Spec 1.6 step 3, the starting states as `run` makes them: the scene's explicit
+// particles.initial (checked for overlaps when particles collide), else one particle
+// resting on the bed at x = 0 (single mode), else the group spread over L with states
+// drawn from the pre-run's samples by `seed` (place_group). Input errors throw InputError.
+std::vector<InitialState> place_group(const Scene& scene, const Prerun& prerun, std::uint64_t seed);
+void start_particles(const Scene& scene, const Prerun* prerun, Engine& engine);
+
 // The whole run; writes to `writer` when given. Throws on failure.
 RunOutcome simulate(const Scene& scene, RunFileWriter* writer, const RunControl& control = {});
 

@@ -137,6 +137,19 @@ std::string layer_marks(double ymax) {
     return s;
 }
 
+// The single-particle and group uncertainty bands (write_band's data blocks; -1: none),
+// drawn first so that the profiles lie on them.
+std::vector<std::string> band_plots(int single_band, int group_band) {
+    std::vector<std::string> plots;
+    if (single_band >= 0)
+        plots.push_back(fmt::format("DATA index {} using 1:2 with filledcurves closed lt 1 notitle",
+                                    single_band));
+    if (group_band >= 0)
+        plots.push_back(fmt::format("DATA index {} using 1:2 with filledcurves closed lt 2 notitle",
+                                    group_band));
+    return plots;
+}
+
 }  // namespace
 
 double nice_step(double max, int ticks) {
@@ -184,13 +197,7 @@ Figure plot_existence(const RunData* single, const RunData* group) {
     b += fmt::format("set yrange [0:{}]\nset xrange [0:*]\n", ymax);
     b += "set key top right\n";
     b += layer_marks(ymax);
-    std::vector<std::string> plots;
-    if (bs >= 0)
-        plots.push_back(
-            fmt::format("DATA index {} using 1:2 with filledcurves closed lt 1 notitle", bs));
-    if (bg >= 0)
-        plots.push_back(
-            fmt::format("DATA index {} using 1:2 with filledcurves closed lt 2 notitle", bg));
+    std::vector<std::string> plots = band_plots(bs, bg);
     if (ps)
         plots.push_back(fmt::format("DATA index {} using 2:1 with linespoints lt 1 title \"{}\"",
                                     main, kSingleTitle));
@@ -256,13 +263,7 @@ Figure plot_velocity(const RunData* single, const RunData* group, const Inflecti
                      std::ceil(umax + 2.5));
     b += "set key bottom right\n";
     b += layer_marks(ymax);
-    std::vector<std::string> plots;
-    if (bs >= 0)
-        plots.push_back(
-            fmt::format("DATA index {} using 1:2 with filledcurves closed lt 1 notitle", bs));
-    if (bg >= 0)
-        plots.push_back(
-            fmt::format("DATA index {} using 1:2 with filledcurves closed lt 2 notitle", bg));
+    std::vector<std::string> plots = band_plots(bs, bg);
     if (scene)
         plots.push_back(
             fmt::format("DATA index {} using 6:1 with lines lt 8 title \"fluid, log law {{/:Italic "

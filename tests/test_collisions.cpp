@@ -411,3 +411,59 @@ TEST(Group, DenseBedLoadKeepsEveryParticleWithoutOverlap) {
     EXPECT_LT(out.counters.max_momentum_error, 1e-12);
     EXPECT_EQ(out.counters.energy_gains, 0u);
 }
+
+// The starting states as `run` makes them (start_particles): given states that overlap are
+// an input error naming the first pair by number, periodic images included; placed ones
+// keep apart.
+TEST(StartParticles, OverlappingGivenStatesNameTheFirstPair) {
+    const double length = 0.1;
+    // 1 and 3 overlap, and so do 2 and 4; 0 and 5 only across the periodic boundary.
+    Scene s = free_flight(CollisionTiming::paper,
+                          {{0.001, 0.01, 0, 0},
+                           {0.030, 0.01, 0, 0},
+                           {0.060, 0.02, 0, 0},
+                           {0.032, 0.01, 0, 0},
+                           {0.062, 0.02, 0, 0},
+                           {length - 0.001, 0.01, 0, 0}},
+                          length);
+    const auto start = [](const Scene& sc) {
+        Engine e(sc, StreamDomain::particle, sc.particles.initial.size(), *sc.domain.length);
+        start_particles(sc, nullptr, e);
+        return e.state().x;
+    };
+    const auto expect_named = [&](const std::string& pair) {
+        try {
+            start(s);
+            ADD_FAILURE() << "overlapping starts were accepted";
+        } catch (const InputError& e) {
+            EXPECT_NE(std::string(e.what()).find("particles " + pair + " overlap"),
+                      std::string::npos)
+                << e.what();
+        }
+    };
+    expect_named("0 and 5");
+    s.particles.initial[5].x = length / 2 + 0.001;  // now 1 and 3 come first
+    expect_named("1 and 3");
+    s.effects.particle_collisions = false;  // grains that pass through each other may
+    EXPECT_EQ(start(s).size(), 6u);
+}
+
+TEST(StartParticles, APlacedGroupKeepsApart) {
+    Scene s = free_flight(CollisionTiming::paper, {}, 0.05);
+    s.particles.count = 12;  // 0.05 m: 12 grains of 4 mm, a tight fit
+    Prerun pre;
+    for (int k = 0; k < 50; ++k) pre.samples.push_back({0.0, d * (0.6 + 0.1 * k), 0.5, 0.0});
+    const std::vector<InitialState> a = place_group(s, pre, 7), b = place_group(s, pre, 7);
+    ASSERT_EQ(a.size(), 12u);
+    EXPECT_EQ(a, b);  // the seed decides
+    EXPECT_NE(a, place_group(s, pre, 8));
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        EXPECT_GE(a[i].x, 0.0);
+        EXPECT_LT(a[i].x, 0.05);
+        for (std::size_t j = i + 1; j < a.size(); ++j) {
+            double dx = a[i].x - a[j].x;
+            dx -= 0.05 * std::nearbyint(dx / 0.05);
+            EXPECT_GE(std::hypot(dx, a[i].y - a[j].y), d) << i << ", " << j;
+        }
+    }
+}
