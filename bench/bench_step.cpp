@@ -335,8 +335,23 @@ struct BareKernel {
         }
     }
 
-    void step() {
+    void step() { step_range(0, x.size()); }  // one thread: the baseline of every ratio
+
+    // Split between the threads of a team (the interleaved ratios' two-thread baseline).
+    void step_on_all_threads() {
         const std::size_t n = x.size();
+#pragma omp parallel
+        {
+            const auto t = std::size_t(thread_id()), threads = std::size_t(team_size());
+            // Whole vectors to each thread, as the engine's chunks are.
+            const auto split = [&](std::size_t k) {
+                return std::min(n, (k * n / threads + 7) / 8 * 8);
+            };
+            step_range(split(t), split(t + 1));
+        }
+    }
+
+    void step_range(std::size_t first, std::size_t last) {
         const double* __restrict px = x.data();
         const double* __restrict py = y.data();
         const double* __restrict pu = u.data();
@@ -348,7 +363,7 @@ struct BareKernel {
         const double h = dt, h2 = 0.5 * dt, h6 = dt / 6.0;
         const double a = quad, b = lin, g = grav, k_u = uk, o = y0, c = c30;
 #pragma omp simd
-        for (std::size_t i = 0; i < n; ++i) {
+        for (std::size_t i = first; i < last; ++i) {
             const auto accel = [&](double yy, double uu, double vv, double& ax, double& ay) {
                 const double U = k_u * log(std::max(c * (yy - o), 1.0));
                 const double wx = U - uu, wy = -vv;
@@ -401,21 +416,26 @@ void InterleavedRatios(benchmark::State& state) {
     Engine& e = *sp->engine;
     BareKernel bare(n);
     const int two = std::min(2, cores());
-    double seconds[3] = {0, 0, 0};  // bare kernel, engine on one thread, engine on two
+    // The bare kernel on one thread, the engine on one and on two, the bare kernel on two.
+    constexpr int kModes = 4;
+    double seconds[kModes] = {0, 0, 0, 0};
     // The engine's own stage timers, on one thread and on two: where the speed-up is lost.
     const auto stages = [&e] {
         return std::array<double, 4>{e.times().forces_integration, e.contacts().bed_seconds(),
                                      e.contacts().pair_seconds(), e.times().statistics};
     };
-    std::array<double, 4> stage_seconds[3] = {};
+    std::array<double, 4> stage_seconds[kModes] = {};
     for (auto _ : state) {
-        for (int mode = 0; mode < 3; ++mode) {
-            const Threads scope(mode == 2 ? two : 1);
+        for (int mode = 0; mode < kModes; ++mode) {
+            const Threads scope(mode >= 2 ? two : 1);
             const std::array<double, 4> before = stages();
             const auto t0 = Clock::now();
             for (int k = 0; k < kInterleavedBlock; ++k) {
-                if (mode == 0) {
-                    bare.step();
+                if (mode == 0 || mode == 3) {
+                    if (mode == 0)
+                        bare.step();
+                    else
+                        bare.step_on_all_threads();
                     benchmark::DoNotOptimize(bare.x_end.data());
                     benchmark::ClobberMemory();
                 } else {
@@ -435,6 +455,10 @@ void InterleavedRatios(benchmark::State& state) {
     state.counters["two_threads_per_s"] = steps / seconds[2];
     state.counters["one_thread_to_bare"] = seconds[0] / seconds[1];
     state.counters["two_threads_to_one"] = seconds[1] / seconds[2];
+    // What the machine's two cores give a loop that shares nothing, in the same minute:
+    // when the cores run at different speeds (they do, at times), this says so.
+    state.counters["bare_two_threads_per_s"] = steps / seconds[3];
+    state.counters["bare_two_threads_to_one"] = seconds[0] / seconds[3];
     // Per stage: its share of the one-thread step, and its own two-thread speed-up.
     const char* names[4] = {"kernel", "bed", "pairs", "statistics"};
     for (std::size_t k = 0; k < 4; ++k) {

@@ -175,10 +175,20 @@ std::vector<BenchTarget> bench_targets(const Bench& b) {
         t.ratio(fmt::format("Two OpenMP threads against one, N = {} (throughput)", pow10(n)),
                 b.find(threads, n, 2), b.find(threads, n, 1), threads, n, threads, n, true, "≥ 1.7",
                 1.7, std::nullopt, "bitwise identity of the two is tests/test_threads.cpp");
-    for (long long n : {kN5, kN6})
+    for (long long n : {kN5, kN6}) {
         t.counter(fmt::format("Two OpenMP threads against one, N = {}, interleaved", pow10(n)),
                   interleaved, n, "two_threads_to_one", "two_threads_per_s", "one_thread_per_s",
                   "≥ 1.7", 1.7);
+        // What the two cores gave the bare kernel in the same blocks: far from 2, the
+        // cores ran at different speeds, and the engine's figure carries that.
+        const BenchRow* r = b.find(interleaved, n);
+        const double machine = r ? r->counter("bare_two_threads_to_one") : kNaN;
+        if (std::isfinite(machine))
+            t.out.back().note += fmt::format(
+                "; the bare kernel, which shares nothing between the threads, ran {:.3g} times "
+                "as fast on two in the same blocks",
+                machine);
+    }
     {
         std::string others;
         for (long long n : {10LL, 100LL, 1000LL}) {

@@ -869,7 +869,7 @@ const char* kSyntheticBench = R"({
     {"name": "Ratios/interleaved/100000/iterations:20/real_time", "run_type": "iteration",
      "real_time": 90, "time_unit": "ms", "N": 100000, "bare_per_s": 1.2e8,
      "one_thread_per_s": 3.0e7, "two_threads_per_s": 5.4e7, "one_thread_to_bare": 0.25,
-     "two_threads_to_one": 1.8},
+     "two_threads_to_one": 1.8, "bare_two_threads_per_s": 2.3e8, "bare_two_threads_to_one": 1.92},
     {"name": "Ratios/scaling_1e6_to_1e4/iterations:6/real_time", "run_type": "iteration",
      "real_time": 350, "time_unit": "ms", "N": 1000000, "small_per_s": 3.6e7,
      "large_per_s": 2.4e7, "cost_ratio": 1.5},
@@ -942,6 +942,7 @@ TEST(BenchTargets, RatiosAgainstTheirTargets) {
     const auto& th5_i = target_named(t, "N = 10<sup>5</sup>, interleaved");
     EXPECT_DOUBLE_EQ(th5_i.value, 1.8);
     EXPECT_EQ(th5_i.pass, std::optional<bool>(true));
+    EXPECT_NE(th5_i.note.find("ran 1.92 times as fast on two"), std::string::npos) << th5_i.note;
     const auto& th6_i = target_named(t, "N = 10<sup>6</sup>, interleaved");
     EXPECT_EQ(th6_i.measured, "not measured");
     EXPECT_FALSE(th6_i.pass.has_value());
