@@ -345,7 +345,7 @@ struct BareKernel {
             const auto t = std::size_t(thread_id()), threads = std::size_t(team_size());
             // Whole vectors to each thread, as the engine's chunks are.
             const auto split = [&](std::size_t k) {
-                return std::min(n, (k * n / threads + 7) / 8 * 8);
+                return std::min(n, (k * n / threads + kSimdLanes - 1) / kSimdLanes * kSimdLanes);
             };
             step_range(split(t), split(t + 1));
         }
@@ -431,16 +431,16 @@ void InterleavedRatios(benchmark::State& state) {
             const std::array<double, 4> before = stages();
             const auto t0 = Clock::now();
             for (int k = 0; k < kInterleavedBlock; ++k) {
-                if (mode == 0 || mode == 3) {
-                    if (mode == 0)
-                        bare.step();
-                    else
-                        bare.step_on_all_threads();
-                    benchmark::DoNotOptimize(bare.x_end.data());
-                    benchmark::ClobberMemory();
-                } else {
+                if (mode == 1 || mode == 2) {
                     e.step(sp->step++, true);
+                    continue;
                 }
+                if (mode == 0)
+                    bare.step();
+                else
+                    bare.step_on_all_threads();
+                benchmark::DoNotOptimize(bare.x_end.data());
+                benchmark::ClobberMemory();
             }
             seconds[mode] += seconds_since(t0);
             const std::array<double, 4> after = stages();

@@ -325,8 +325,8 @@ void start_particles(const Scene& sc, const Prerun* pre, Engine& engine) {
     }
     const bool given = !sc.particles.initial.empty();
     if (!given && !pre) throw std::logic_error("start_particles: a group needs its pre-run");
-    const std::vector<InitialState> placed =
-        given ? std::vector<InitialState>{} : place_group(sc, *pre, sc.run.seed);
+    std::vector<InitialState> placed;
+    if (!given) placed = place_group(sc, *pre, sc.run.seed);
     const std::vector<InitialState>& init = given ? sc.particles.initial : placed;
     for (std::size_t i = 0; i < init.size(); ++i) {
         s.x[i] = init[i].x;
