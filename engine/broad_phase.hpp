@@ -29,7 +29,8 @@ class BroadPhase {
         const std::size_t n = x.size();
         if (order_.size() != n) {
             order_.resize(n);
-            for (std::size_t i = 0; i < n; ++i) order_[i] = std::uint32_t(i);
+            place_.resize(n);
+            for (std::size_t i = 0; i < n; ++i) order_[i] = place_[i] = std::uint32_t(i);
             keys_.resize(n);
         }
         // Insertion sort on the previous order, ties by index: O(N) when nearly sorted.
@@ -41,7 +42,8 @@ class BroadPhase {
         const auto before = [&](std::size_t a, std::size_t b) {  // place a sorts before b
             return keys_[a] < keys_[b] || (keys_[a] == keys_[b] && order_[a] < order_[b]);
         };
-        // Moves element k back into the sorted places before it; returns the distance.
+        // Moves element k back into the sorted places before it, keeping place_ the
+        // inverse of order_; returns the distance.
         const auto insert = [&](std::size_t k, std::size_t floor) {
             const std::uint32_t id = order_[k];
             const double key = keys_[k];
@@ -50,18 +52,30 @@ class BroadPhase {
                    (keys_[m - 1] > key || (keys_[m - 1] == key && order_[m - 1] > id))) {
                 order_[m] = order_[m - 1];
                 keys_[m] = keys_[m - 1];
+                place_[order_[m]] = std::uint32_t(m);
                 --m;
             }
             order_[m] = id;
             keys_[m] = key;
+            place_[id] = std::uint32_t(m);
             return k - m;
         };
         std::atomic<bool> too_far{false};
         for_chunks(n, [&](std::size_t first, std::size_t last) {
             std::size_t moves = 0;
             const std::size_t budget = 16 * (last - first) + 64;
-            for (std::size_t k = first + 1; k < last && moves <= budget; ++k)
-                moves += insert(k, first);
+            // Most runs of places are still in order: a vector test finds those, and only
+            // the others are walked. (Each element walked cost a branch and two loads.)
+            std::size_t k = first + 1;
+            for (; k + kSortedRun <= last && moves <= budget; k += kSortedRun) {
+                bool in_order = true;
+#pragma omp simd reduction(& : in_order)
+                for (std::size_t c = 0; c < kSortedRun; ++c)
+                    in_order &= keys_[k + c - 1] < keys_[k + c];
+                if (in_order) continue;  // insert() would leave each where it is
+                for (std::size_t c = 0; c < kSortedRun; ++c) moves += insert(k + c, first);
+            }
+            for (; k < last && moves <= budget; ++k) moves += insert(k, first);
             if (moves > budget) too_far = true;
         });
         if (!too_far) {
@@ -79,14 +93,15 @@ class BroadPhase {
                 return x[a] < x[b] || (x[a] == x[b] && a < b);
             });
             gather_keys(x);
+            for_chunks(n, [&](std::size_t first, std::size_t last) {
+                for (std::size_t k = first; k < last; ++k) place_[order_[k]] = std::uint32_t(k);
+            });
         }
-        place_.resize(n);
-        for_chunks(n, [&](std::size_t first, std::size_t last) {
-            for (std::size_t k = first; k < last; ++k) place_[order_[k]] = std::uint32_t(k);
-        });
     }
 
-    std::size_t size() const { return order_.size(); }
+    std::size_t size() const {
+        return order_.size();
+    }
 
     // The storage was just moved into this order (Engine::sort_storage): place k now holds
     // particle k. The keys stay, as the previous step's start x of each place.
@@ -174,8 +189,12 @@ class BroadPhase {
         }
     }
 
-    const std::vector<std::uint32_t>& order() const { return order_; }
-    std::uint32_t place(std::uint32_t i) const { return place_[i]; }  // i's sorted place
+    const std::vector<std::uint32_t>& order() const {
+        return order_;
+    }
+    std::uint32_t place(std::uint32_t i) const {
+        return place_[i];
+    }  // i's sorted place
 
     // Walks the places before k, nearest first (scan_back), or k and the places after it
     // (scan_from), as f(m, offset): x_m + offset is the start x of m's image on k's side
@@ -218,10 +237,17 @@ class BroadPhase {
         prefetch(&keys_[k]);
         prefetch(&order_[k]);
     }
-    const std::vector<double>& keys() const { return keys_; }
-    bool all_pairs() const { return all_pairs_; }
+    const std::vector<double>& keys() const {
+        return keys_;
+    }
+    bool all_pairs() const {
+        return all_pairs_;
+    }
 
   private:
+    // Places tested at once for being in order already (build).
+    static constexpr std::size_t kSortedRun = 16;
+
     void gather_keys(const std::vector<double>& x) {
         for_chunks(order_.size(), [&](std::size_t first, std::size_t last) {
             const std::uint32_t* __restrict order = order_.data() + first;

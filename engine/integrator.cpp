@@ -69,28 +69,26 @@ template <IntegratorKind Kind, bool Drag, bool Gravity, bool Lift, bool Turbulen
 struct Kernel {
     using Accel = Acceleration<Drag, Gravity, Lift, Turbulence>;
 
-    static std::size_t advance(const Physics& p, const Rk45Control& c, ParticleArrays& s,
-                               double dt) {
+    // The particles [first, last), first a multiple of kKernelBlock (a chunk, say).
+    static std::size_t advance_chunk(const Physics& p, const Rk45Control& c, ParticleArrays& s,
+                                     double dt, std::size_t first, std::size_t last) {
         const Accel accel{p};
-        const std::size_t n = s.size();
         if constexpr (Kind == IntegratorKind::rk45) {
             // Adaptive substeps differ per particle: one particle at a time.
-            std::atomic<std::size_t> diverged{0};
-            for_chunks(n, [&](std::size_t first, std::size_t last) {
-                for (std::size_t i = first; i < last; ++i) {
-                    double xi = s.x[i], yi = s.y[i], ui = s.u[i], vi = s.v[i];
-                    double fui = 0.0, fvi = 0.0;
-                    if constexpr (Turbulence) fui = s.fluct_u[i], fvi = s.fluct_v[i];
-                    if (!s.resting[i])
-                        integrate_rk45(accel, c, fui, fvi, dt, s.substep[i], xi, yi, ui, vi);
-                    s.x_end[i] = xi;
-                    s.y_end[i] = yi;
-                    s.u_end[i] = s.resting[i] ? 0.0 : ui;
-                    s.v_end[i] = s.resting[i] ? 0.0 : vi;
-                    if (!within_step_bounds(dt, s.x[i], s.y[i], xi, yi, ui, vi)) ++diverged;
-                }
-            });
-            return diverged.load();
+            std::size_t diverged = 0;
+            for (std::size_t i = first; i < last; ++i) {
+                double xi = s.x[i], yi = s.y[i], ui = s.u[i], vi = s.v[i];
+                double fui = 0.0, fvi = 0.0;
+                if constexpr (Turbulence) fui = s.fluct_u[i], fvi = s.fluct_v[i];
+                if (!s.resting[i])
+                    integrate_rk45(accel, c, fui, fvi, dt, s.substep[i], xi, yi, ui, vi);
+                s.x_end[i] = xi;
+                s.y_end[i] = yi;
+                s.u_end[i] = s.resting[i] ? 0.0 : ui;
+                s.v_end[i] = s.resting[i] ? 0.0 : vi;
+                if (!within_step_bounds(dt, s.x[i], s.y[i], xi, yi, ui, vi)) ++diverged;
+            }
+            return diverged;
         } else {
             (void)c;
             const double* fu = Turbulence ? s.fluct_u.data() : nullptr;
@@ -103,23 +101,16 @@ struct Kernel {
             };
             using Large = std::integral_constant<std::size_t, kKernelBlock>;
             using Tail = std::integral_constant<std::size_t, kKernelTail>;
-            const std::size_t in_blocks = n / kKernelBlock * kKernelBlock;
-            const std::size_t in_tails = n / kKernelTail * kKernelTail;
-            std::atomic<std::size_t> diverged{0};
-            for_chunks(in_blocks, [&](std::size_t first, std::size_t last) {
-                std::size_t lost = 0;
-                for (std::size_t o = first; o < last; o += kKernelBlock) lost += block(Large{}, o);
-                diverged += lost;
-            });
-            for (std::size_t o = in_blocks; o < in_tails; o += kKernelTail)
-                diverged += block(Tail{}, o);
-            const std::size_t rest = n - in_tails;
+            std::size_t diverged = 0, o = first;
+            for (; o + kKernelBlock <= last; o += kKernelBlock) diverged += block(Large{}, o);
+            for (; o + kKernelTail <= last; o += kKernelTail) diverged += block(Tail{}, o);
+            const std::size_t rest = last - o;
             if (rest > 0) {
                 // The last, partial block, padded with resting particles one d above the bed.
                 alignas(64) double in[6][kKernelTail] = {}, out[4][kKernelTail];
                 std::uint8_t resting[kKernelTail];
                 for (std::size_t k = 0; k < kKernelTail; ++k) {
-                    const std::size_t i = in_tails + k;
+                    const std::size_t i = o + k;
                     const bool real = k < rest;
                     in[0][k] = real ? s.x[i] : 0.0;
                     in[1][k] = real ? s.y[i] : p.d;
@@ -135,15 +126,24 @@ struct Kernel {
                     accel, dt, in[0], in[1], in[2], in[3], in[4], in[5], resting, out[0], out[1],
                     out[2], out[3]);
                 for (std::size_t k = 0; k < rest; ++k) {
-                    const std::size_t i = in_tails + k;
+                    const std::size_t i = o + k;
                     s.x_end[i] = out[0][k];
                     s.y_end[i] = out[1][k];
                     s.u_end[i] = out[2][k];
                     s.v_end[i] = out[3][k];
                 }
             }
-            return diverged.load();
+            return diverged;
         }
+    }
+
+    static std::size_t advance(const Physics& p, const Rk45Control& c, ParticleArrays& s,
+                               double dt) {
+        std::atomic<std::size_t> diverged{0};
+        for_chunks(s.size(), [&](std::size_t first, std::size_t last) {
+            diverged += advance_chunk(p, c, s, dt, first, last);
+        });
+        return diverged.load();
     }
 
     static void step_one(const Physics& p, const Rk45Control& c, const ParticleArrays& s,
@@ -174,6 +174,7 @@ template <IntegratorKind Kind, bool... Flags>
 Dynamics make() {
     using K = Kernel<Kind, Flags...>;
     Dynamics d{&K::advance, &K::step_one, &K::acceleration, {}};
+    d.advance_chunk = &K::advance_chunk;
     if constexpr (Kind == IntegratorKind::rk45) d.dense_path = &K::dense_path;
     return d;
 }

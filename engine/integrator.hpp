@@ -195,6 +195,9 @@ inline bool within_step_bounds(double dt, double x0, double y0, double x, double
 // Advances every particle from (x, y, u, v) to (x_end, ...); resting particles stay put.
 // Returns how many particles left within_step_bounds (0 unless the step diverged).
 using AdvanceFn = std::size_t (*)(const Physics&, const Rk45Control&, ParticleArrays&, double dt);
+// The same for the particles [first, last) of one chunk (parallel.hpp), on the calling thread.
+using AdvanceChunkFn = std::size_t (*)(const Physics&, const Rk45Control&, ParticleArrays&,
+                                       double dt, std::size_t first, std::size_t last);
 // The same for one particle i starting from the given state (dense contact timing).
 using StepOneFn = void (*)(const Physics&, const Rk45Control&, const ParticleArrays&, std::size_t i,
                            double dt, double& x, double& y, double& u, double& v);
@@ -214,6 +217,7 @@ struct Dynamics {
     AccelFn acceleration;
     Rk45Control rk45;
     DensePathFn dense_path = nullptr;  // set for rk45 only
+    AdvanceChunkFn advance_chunk = nullptr;
 };
 
 Dynamics select_dynamics(const Scene& scene);

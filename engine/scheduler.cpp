@@ -122,6 +122,7 @@ void ContactScheduler::reserve(std::size_t n) {
 
 void ContactScheduler::begin_step(ParticleArrays& s, double t, std::vector<Event>& events) {
     const std::size_t n = s.size();
+    clear_step(n);
     const double d = physics_.d;
     auto t_start = Clock::now();
     if (pairs_on_) broad_.build(s.x, periodic_);
@@ -392,49 +393,49 @@ void ContactScheduler::apply_pair(Lane& L, ParticleArrays& s, const Candidate& c
     replace_path(L, s, j, restart(s, j, c.r, pj, out.v2));
 }
 
-void ContactScheduler::prepare(ParticleArrays& s) {
-    // One pass in index order (the arrays stream through the cache): the largest
-    // excursion in x, and the bed contacts of particles whose path comes down to the
-    // bed. Most particles are in flight above the bed, and the chord's low end says so.
-    const double level = bed_.contact_level;
-    if (dense_mode_) {
-        max_excursion_ = max_over_chunks(s.size(), 0.0, [&](std::size_t first, std::size_t last) {
-            std::vector<Candidate>& found = found_[std::size_t(thread_id())];
-            double worst = 0.0;
-            for (std::size_t k = first; k < last; ++k) {
-                const auto i = std::uint32_t(k);
-                worst = std::max({worst, s.x[i] - hull_lo(s, i), hull_hi(s, i) - s.x[i]});
-                if (bed_on_) schedule_bed(s, i, found);
-            }
-            return worst;
-        });
-        return;
-    }
-    // Paper and ordered timing: every path is still its chord, so both questions are
-    // branch-free passes over the arrays, and only the picked particles do scalar work.
+void ContactScheduler::prepare_dense(ParticleArrays& s) {
+    // The integrated paths are records already: the largest excursion in x, and the bed
+    // contacts of every particle, in one pass in index order.
     max_excursion_ = max_over_chunks(s.size(), 0.0, [&](std::size_t first, std::size_t last) {
-        const double* __restrict x = s.x.data();
-        const double* __restrict xe = s.x_end.data();
-        const double* __restrict y = s.y.data();
-        const double* __restrict ye = s.y_end.data();
-        const std::uint8_t* __restrict resting = s.resting.data();
-        double worst = 0.0;
-#pragma omp simd reduction(max : worst)
-        for (std::size_t i = first; i < last; ++i) worst = std::max(worst, std::abs(xe[i] - x[i]));
-        if (!bed_on_) return worst;
-        std::uint32_t* picked = scratch_[std::size_t(thread_id())].picked.data();
-        std::size_t count = 0;
-        for (std::size_t i = first; i < last; ++i) {
-            picked[count] = std::uint32_t(i);
-            count += (std::min(y[i], ye[i]) <= level) & (resting[i] == 0);
-        }
         std::vector<Candidate>& found = found_[std::size_t(thread_id())];
-        for (std::size_t c = 0; c < count; ++c) {
-            if (c + kPrefetchAhead < count) prefetch_particle(s, picked[c + kPrefetchAhead]);
-            schedule_bed(s, picked[c], found);
+        double worst = 0.0;
+        for (std::size_t k = first; k < last; ++k) {
+            const auto i = std::uint32_t(k);
+            worst = std::max({worst, s.x[i] - hull_lo(s, i), hull_hi(s, i) - s.x[i]});
+            if (bed_on_) schedule_bed(s, i, found);
         }
         return worst;
     });
+}
+
+double ContactScheduler::find_bed_candidates(ParticleArrays& s, std::size_t first,
+                                             std::size_t last) {
+    // Paper and ordered timing: every path is still its chord, so both questions are
+    // branch-free passes over the chunk, and only the picked particles do scalar work.
+    // Most particles are in flight above the bed, and the chord's low end says so.
+    if (dense_mode_) return 0.0;
+    const double level = bed_.contact_level;
+    const double* __restrict x = s.x.data();
+    const double* __restrict xe = s.x_end.data();
+    const double* __restrict y = s.y.data();
+    const double* __restrict ye = s.y_end.data();
+    const std::uint8_t* __restrict resting = s.resting.data();
+    double worst = 0.0;
+#pragma omp simd reduction(max : worst)
+    for (std::size_t i = first; i < last; ++i) worst = std::max(worst, std::abs(xe[i] - x[i]));
+    if (!bed_on_) return worst;
+    std::uint32_t* picked = scratch_[std::size_t(thread_id())].picked.data();
+    std::size_t count = 0;
+    for (std::size_t i = first; i < last; ++i) {
+        picked[count] = std::uint32_t(i);
+        count += (std::min(y[i], ye[i]) <= level) & (resting[i] == 0);
+    }
+    std::vector<Candidate>& found = found_[std::size_t(thread_id())];
+    for (std::size_t c = 0; c < count; ++c) {
+        if (c + kPrefetchAhead < count) prefetch_particle(s, picked[c + kPrefetchAhead]);
+        schedule_bed(s, picked[c], found);
+    }
+    return worst;
 }
 
 void ContactScheduler::find_pair_candidates(const ParticleArrays& s) {
@@ -473,11 +474,32 @@ void ContactScheduler::find_pair_candidates(const ParticleArrays& s) {
                 // the sorted key, so the sweep reads only the keys and x_end.
                 const double* __restrict xe = s.x_end.data();
                 const std::uint8_t* __restrict resting = s.resting.data();
+                const double* __restrict y = s.y.data();
+                const double* __restrict ye = s.y_end.data();
+                constexpr double end_margin =
+                    1.0 + 1e-6;  // x + (x_end - x) is x_end within an ulp of x
+                // visit()'s tests, and in paper timing schedule_pair's first, evaluated
+                // whole and joined without branches: each is a coin toss for the pairs
+                // swept, and a mispredicted branch cost more than the rest of the test.
                 const auto pair = [&](std::size_t k, std::size_t m, double shift) {
                     const std::uint32_t i = order[k], j = order[m];
-                    if (resting[i] || resting[j]) return;
-                    visit(k, m, shift, std::min(keys[k], xe[i]), std::max(keys[k], xe[i]),
-                          std::min(keys[m], xe[j]), std::max(keys[m], xe[j]));
+                    const bool live = (resting[i] | resting[j]) == 0;
+                    const double dx = keys[k] - keys[m] - shift, dy = y[i] - y[j];
+                    const double gap2 = dx * dx + dy * dy;
+                    const bool overlapping =
+                        live & (keys[m] + shift - keys[k] < d) & (gap2 < d * d);
+                    overlap = std::max(overlap, overlapping ? d - std::sqrt(gap2) : 0.0);
+                    const double lo_i = std::min(keys[k], xe[i]), hi_i = std::max(keys[k], xe[i]);
+                    const double lo_j = std::min(keys[m], xe[j]), hi_j = std::max(keys[m], xe[j]);
+                    const bool x_near = !(lo_j + shift > hi_i + d) & !(lo_i > hi_j + shift + d);
+                    const bool y_near = !(std::min(y[j], ye[j]) > std::max(y[i], ye[i]) + d) &
+                                        !(std::min(y[i], ye[i]) > std::max(y[j], ye[j]) + d);
+                    // schedule_pair's end test, with a margin for its rounding: only a
+                    // filter, and schedule_pair decides.
+                    const double ex = xe[i] - xe[j] - shift, ey = ye[i] - ye[j];
+                    const bool ends_near = !paper_mode_ | (ex * ex + ey * ey < end_margin * d * d);
+                    if (live & x_near & y_near & ends_near)
+                        schedule_pair(s, no_pairs_done, i, j, found);
                 };
                 const auto limit = [&](std::size_t k) {
                     const std::uint32_t i = order[k];
@@ -758,11 +780,7 @@ void add_counters(ContactCounters& into, const ContactCounters& d) {
 }
 }  // namespace
 
-void ContactScheduler::resolve(ParticleArrays& s, double t, double dt, std::vector<Event>& events) {
-    const std::size_t n = s.size();
-    auto t_start = Clock::now();
-    t0_ = t;
-    dt_ = dt;
+void ContactScheduler::clear_step(std::size_t n) {
     if (path_of_.size() != n) path_of_.assign(n, -1);
     const auto threads = std::size_t(max_threads());
     if (found_.size() < threads) found_.resize(threads);
@@ -775,6 +793,16 @@ void ContactScheduler::resolve(ParticleArrays& s, double t, double dt, std::vect
     for (Lane& L : lanes_) L.clear();
     for (std::vector<Candidate>& found : found_) found.clear();
     pieces_.clear();
+}
+
+void ContactScheduler::resolve(ParticleArrays& s, double t, double dt, double max_excursion,
+                               std::vector<Event>& events) {
+    const std::size_t n = s.size();
+    auto t_start = Clock::now();
+    t0_ = t;
+    dt_ = dt;
+    max_excursion_ = max_excursion;
+    const auto threads = std::size_t(max_threads());
     if (dense_mode_) {
         // The integrated path through both ends: the dense timing of spec 1.4.
         for (std::uint32_t i = 0; i < n; ++i) {
@@ -801,7 +829,7 @@ void ContactScheduler::resolve(ParticleArrays& s, double t, double dt, std::vect
             p.hi = box.x_hi;
         }
     }
-    prepare(s);
+    if (dense_mode_) prepare_dense(s);
     bed_seconds_ += seconds_since(t_start);
     t_start = Clock::now();
     find_pair_candidates(s);

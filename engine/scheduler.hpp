@@ -47,9 +47,19 @@ class ContactScheduler {
     // overlap left by the previous step.
     void begin_step(ParticleArrays& s, double t, std::vector<Event>& events);
 
+    // After the integrator, for the particles [first, last) (the engine's pass over each
+    // chunk while it is in cache): finds the bed contacts of those whose chord comes down
+    // to the bed, and returns their largest excursion in x. Nothing in dense timing, whose
+    // paths resolve() builds first.
+    double find_bed_candidates(ParticleArrays& s, std::size_t first, std::size_t last);
+
     // Resolves the contacts of the step [t, t + dt] and writes the final state into
-    // (x, y, u, v); x is left unwrapped for the boundary stage.
-    void resolve(ParticleArrays& s, double t, double dt, std::vector<Event>& events);
+    // (x, y, u, v); x is left unwrapped for the boundary stage. max_excursion: the largest
+    // of find_bed_candidates over every chunk.
+    void resolve(ParticleArrays& s, double t, double dt, double max_excursion,
+                 std::vector<Event>& events);
+    // Wall time of the bed contacts spent in the engine's pass (find_bed_candidates).
+    void add_bed_seconds(double seconds) { bed_seconds_ += seconds; }
 
     // A particle above the contact level at the end of the step has left its patch of
     // bed (spec 1.3); for the particles [first, last), in the engine's end-of-step pass.
@@ -217,9 +227,11 @@ class ContactScheduler {
     void undo_lanes(ParticleArrays& s);
     // Lane L's candidates found before any contact, from every thread's list.
     void collect_candidates(Lane& L);
-    // Candidates before any contact, found in parallel: the bed candidates (in index
-    // order) and the pair candidates (one sweep over the sorted order).
-    void prepare(ParticleArrays& s);
+    // The working sets of a step emptied, and sized for n particles (begin_step).
+    void clear_step(std::size_t n);
+    // Dense timing: the bed candidates and the excursion, once the paths are built.
+    void prepare_dense(ParticleArrays& s);
+    // The pair candidates before any contact: one sweep over the sorted order, in parallel.
     void find_pair_candidates(const ParticleArrays& s);
     void finish_step(ParticleArrays& s);
     Stream stream(ParticleArrays& s, std::uint32_t i) {

@@ -59,6 +59,7 @@ Engine::Engine(const Scene& scene, StreamDomain domain, std::size_t n, double le
     scheduler_.set_dynamics(dynamics_);
     events_.reserve(256 + n / 8);  // a step's events; see ContactScheduler::reserve
     scheduler_.reserve(n);
+    pass_seconds_.resize(std::size_t(max_threads()));
     const bool sorting_pays = n >= kStorageSortMin && scene.effects.particle_collisions;
     set_storage_sort_interval(sorting_pays ? kStorageSortInterval : 0);
 }
@@ -90,14 +91,10 @@ void Engine::step(std::uint64_t step_index, bool counting) {
 
     auto t0 = Clock::now();
     if (scene_.effects.turbulence) update_turbulence(scene_, state_, dt_, domain_);  // flow
-    const std::size_t lost = dynamics_.advance(physics_, dynamics_.rk45, state_, dt_);
-    times_.forces_integration += seconds_since(t0);  // forces, integrator
-    if (lost > 0) {
-        nan_count_ += lost;
-        diverged(t + dt_);
-    }
+    times_.forces_integration += seconds_since(t0);
+    const double excursion = integrate(t);  // forces, integrator, and the bed's candidates
 
-    scheduler_.resolve(state_, t, dt_, events_);  // bed rebound and collisions
+    scheduler_.resolve(state_, t, dt_, excursion, events_);  // bed rebound and collisions
 
     t0 = Clock::now();
     stats_.on_events(events_, state_, counting);
@@ -109,6 +106,45 @@ void Engine::step(std::uint64_t step_index, bool counting) {
     end_of_step(counting);  // the bed patches left, boundaries, statistics of the state
     times_.statistics += seconds_since(t0);
     if (nan_count_ > 0) diverged(t + dt_);
+}
+
+double Engine::integrate(double t) {
+    // Chunk by chunk, the integrator and then the search for bed contacts, which reads
+    // the chunk's new end states while they are still in cache: as a pass of its own it
+    // read them back from memory at N >= 1e5. Returns the largest excursion in x.
+    const std::size_t n = state_.size();
+    if (pass_seconds_.size() < std::size_t(max_threads()))
+        pass_seconds_.resize(std::size_t(max_threads()));
+    for (ThreadSeconds& ts : pass_seconds_) ts = ThreadSeconds{};
+    std::atomic<std::size_t> lost{0};
+    const auto t0 = Clock::now();
+    const double excursion = max_over_chunks(n, 0.0, [&](std::size_t first, std::size_t last) {
+        const auto start = Clock::now();
+        const std::size_t bad =
+            dynamics_.advance_chunk(physics_, dynamics_.rk45, state_, dt_, first, last);
+        const auto integrated = Clock::now();
+        ThreadSeconds& ts = pass_seconds_[std::size_t(thread_id())];
+        ts.integrator += std::chrono::duration<double>(integrated - start).count();
+        if (bad > 0) {  // diverged: no contacts are sought from such states
+            lost += bad;
+            return 0.0;
+        }
+        const double worst = scheduler_.find_bed_candidates(state_, first, last);
+        ts.bed += seconds_since(integrated);
+        return worst;
+    });
+    // The pass's wall time, split between the two stages as their thread times are.
+    const double wall = seconds_since(t0);
+    double integrator = 0, bed = 0;
+    for (const ThreadSeconds& ts : pass_seconds_) integrator += ts.integrator, bed += ts.bed;
+    const double bed_share = integrator + bed > 0 ? bed / (integrator + bed) : 0.0;
+    times_.forces_integration += wall * (1.0 - bed_share);
+    scheduler_.add_bed_seconds(wall * bed_share);
+    if (lost > 0) {
+        nan_count_ += lost;
+        diverged(t + dt_);
+    }
+    return excursion;
 }
 
 void Engine::end_of_step(bool counting) {

@@ -68,6 +68,8 @@ class Engine {
   private:
     // Moves every per-particle array into the broad phase's x order.
     void sort_storage();
+    // The integrator's pass, with the bed candidates of each chunk; throws if it diverged.
+    double integrate(double t);
     // The end-of-step pass: each chunk of particles once, while it is in cache.
     void end_of_step(bool counting);
     std::size_t apply_boundaries(std::size_t first, std::size_t last);
@@ -87,6 +89,10 @@ class Engine {
     double dt_;
     std::uint64_t nan_count_ = 0;
     Permutation permutation_;
+    struct alignas(64) ThreadSeconds {  // a thread's time in integrate()'s two stages
+        double integrator = 0, bed = 0;
+    };
+    std::vector<ThreadSeconds> pass_seconds_;
     std::uint32_t storage_sort_interval_ = 0, steps_since_sort_ = 0;
     std::uint64_t storage_sorts_ = 0;
 };

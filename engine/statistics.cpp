@@ -64,6 +64,7 @@ Statistics::Statistics(const Scene& scene, double mass, std::size_t n, double do
     // used).
     hops_.reserve(kMaxStoredHops);
     partials_.resize(chunks(n));
+    bin_scratch_.assign(std::size_t(max_threads()), std::vector<std::uint32_t>(kChunk));
     for (auto& part : partials_) part.occupancy.assign(bins_, 0.0), part.sum_u.assign(bins_, 0.0);
     sequence_lengths_.reserve(kMaxStoredHops);
 }
@@ -163,6 +164,8 @@ void Statistics::begin_sample(std::size_t n, bool counting) {
         for (auto& part : partials_)
             part.occupancy.assign(bins_, 0.0), part.sum_u.assign(bins_, 0.0);
     }
+    if (bin_scratch_.size() < std::size_t(max_threads()))  // a larger team than at the start
+        bin_scratch_.resize(std::size_t(max_threads()), std::vector<std::uint32_t>(kChunk));
 }
 
 void Statistics::sample_chunk(const ParticleArrays& s, std::size_t first, std::size_t last) {
@@ -172,26 +175,41 @@ void Statistics::sample_chunk(const ParticleArrays& s, std::size_t first, std::s
     const double* __restrict u = s.u.data();
     const std::uint8_t* __restrict resting = s.resting.data();
     double* __restrict peak = hop_peak_.data();
-    for (std::size_t i = first; i < last; ++i) peak[i] = std::max(peak[i], y[i]);
-    if (!counting_) return;
+    if (!counting_) {
+        for (std::size_t i = first; i < last; ++i) peak[i] = std::max(peak[i], y[i]);
+        return;
+    }
     SamplePartial& part = partials_[first / kChunk];
     double* __restrict occupancy = part.occupancy.data();
     double* __restrict sum_u_bin = part.sum_u.data();
     std::fill(part.occupancy.begin(), part.occupancy.end(), 0.0);
     std::fill(part.sum_u.begin(), part.sum_u.end(), 0.0);
-    double samples = 0, sum_u = 0, overflow = 0;
-    for (std::size_t i = first; i < last; ++i) {
-        if (resting[i]) continue;
-        const double ui = u[i], yi = y[i];
-        sum_u += ui;
-        samples += 1.0;
-        const std::size_t k = yi < 0.0 ? 0 : std::size_t(yi / width);  // as bin_of
-        if (!(yi < 0.0) && !(k < bins)) {
+    // A vector pass for the hop peaks, the counts, the sum of u and every particle's bin
+    // (as bin_of; `bins` for the overflow, one more for a resting particle), then the
+    // histogram. In one scalar loop the running sums chained each particle to the last.
+    std::uint32_t* __restrict bin = bin_scratch_[std::size_t(thread_id())].data();
+    const double overflow_bin = double(bins), resting_bin = double(bins + 1);
+    double samples = 0, sum_u = 0;
+#pragma omp simd reduction(+ : samples, sum_u)
+    for (std::size_t c = 0; c < last - first; ++c) {
+        const std::size_t i = first + c;
+        peak[i] = std::max(peak[i], y[i]);
+        const bool moving = resting[i] == 0;
+        const double q = y[i] < 0.0 ? 0.0 : y[i] / width;
+        const double k = q < overflow_bin ? q : overflow_bin;  // NaN overflows too
+        bin[c] = std::uint32_t(moving ? k : resting_bin);
+        samples += moving ? 1.0 : 0.0;
+        sum_u += moving ? u[i] : 0.0;
+    }
+    double overflow = 0;
+    for (std::size_t c = 0; c < last - first; ++c) {
+        const std::uint32_t k = bin[c];
+        if (k < bins) {  // each bin's sums in index order
+            occupancy[k] += 1.0;
+            sum_u_bin[k] += u[first + c];
+        } else if (k == bins) {
             overflow += 1.0;
-            continue;
         }
-        occupancy[k] += 1.0;
-        sum_u_bin[k] += ui;
     }
     part.samples = samples;
     part.sum_u_all = sum_u;

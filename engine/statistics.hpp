@@ -110,8 +110,9 @@ class Statistics {
         double samples = 0, sum_u_all = 0, overflow = 0;
     };
     std::vector<SamplePartial> partials_;
-    std::vector<Hop> hops_;                 // kept up to a cap, for histograms
-    std::vector<double> sequence_lengths_;  // kept up to a cap
+    std::vector<std::vector<std::uint32_t>> bin_scratch_;  // per thread: a chunk's bins
+    std::vector<Hop> hops_;                                // kept up to a cap, for histograms
+    std::vector<double> sequence_lengths_;                 // kept up to a cap
 };
 
 }  // namespace bedload

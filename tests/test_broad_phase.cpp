@@ -79,6 +79,15 @@ TEST_P(BroadPhaseOrder, IsTheOneOrderByXAndIndexStepAfterStep) {
         bp.build(x, periodic);
         expect_sorted(bp, x, "a nearly sorted step");
     }
+    // Nearly still: a few particles pass a neighbour, one ties with its neighbour, and
+    // every other run of places is found in order and left whole.
+    for (std::size_t k : {std::size_t(3), std::size_t(100), kChunk - 1, kChunk + 7, n - 2}) {
+        const std::uint32_t i = bp.order()[k], next = bp.order()[k + 1];
+        x[i] = x[next] + 1e-3;
+    }
+    x[bp.order()[500]] = x[bp.order()[501]];
+    bp.build(x, periodic);
+    expect_sorted(bp, x, "a step with a few passes");
     // Reversed: every chunk goes past its budget.
     for (std::size_t i = 0; i < n; ++i) x[bp.order()[i]] = length - 1.0 - double(i);
     bp.build(x, periodic);
