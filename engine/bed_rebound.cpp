@@ -58,9 +58,12 @@ BedContact find_bed_contact(const BedParams& p, const Segment& seg, double r_min
     // Grains near the path: the circles of radius d about their centres.
     const Extent box = extent(seg, r_min);
     if (box.y_lo > p.contact_level) return hit;
+    // Only grains whose centre lies within d of the box in x can be touched; the margin
+    // (a millionth of a grain) keeps any grain that rounding could bring to the edge.
     const double lo = box.x_lo - p.d, hi = box.x_hi + p.d;
-    const auto k_lo = std::int64_t(std::floor((lo - patch->origin) / p.spacing));
-    const auto k_hi = std::int64_t(std::ceil((hi - patch->origin) / p.spacing));
+    constexpr double margin = 1e-6;
+    const auto k_lo = std::int64_t(std::ceil((lo - patch->origin) / p.spacing - margin));
+    const auto k_hi = std::int64_t(std::floor((hi - patch->origin) / p.spacing + margin));
     if (!(k_hi - k_lo < 100000))
         throw std::runtime_error(
             fmt::format("a step spans {} bed grains: the integration diverged (stiff drag?); use "

@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "engine/parallel.hpp"
+#include "engine/sort_by_fraction.hpp"
 
 namespace bedload {
 
@@ -67,6 +68,8 @@ void ContactScheduler::Lane::reserve(std::size_t records, std::size_t contacts) 
     touched.reserve(records);
     pool.reserve(4 * contacts);
     initial.reserve(2 * contacts);
+    sorted.reserve(2 * contacts);
+    bucket_start.reserve(2 * contacts + 1);
     heap.reserve(2 * contacts);
     paper_done.reserve(contacts);
     found.reserve(64);
@@ -569,8 +572,9 @@ void ContactScheduler::collect_candidates(Lane& L) {
 
 void ContactScheduler::Lane::sort_initial() {
     // (r, kind, numbers) is a total order, so the result does not depend on the merge order.
-    std::sort(initial.begin(), initial.end(),
-              [](const HeapKey& a, const HeapKey& b) { return b > a; });
+    sort_by_fraction(
+        initial, sorted, bucket_start, [](const HeapKey& k) { return k.r; },
+        [](const HeapKey& a, const HeapKey& b) { return b > a; });
 }
 
 bool ContactScheduler::gap_before(const ParticleArrays& s, std::size_t place, double reach) const {

@@ -141,6 +141,8 @@ class ContactScheduler {
         // min-heap; the next contact is the smaller of the two heads.
         std::vector<Candidate> pool;
         std::vector<HeapKey> initial, heap;
+        std::vector<HeapKey> sorted;            // sort_initial's scratch
+        std::vector<std::size_t> bucket_start;  // sort_initial's scratch
         std::size_t initial_next = 0;
         std::vector<std::uint64_t> paper_done;  // sorted pair keys collided this step
         std::vector<Candidate> found;           // scratch of schedule_particle
