@@ -144,7 +144,7 @@ class BroadPhase {
 
     // One place of sweep_pairs: f(k, m, shift) for the places m ahead of k up to `stop`.
     template <class F>
-    void sweep_from(std::size_t k, double stop, F&& f) const {
+    [[gnu::always_inline]] void sweep_from(std::size_t k, double stop, F&& f) const {
         const std::size_t n = order_.size();
         std::size_t m = k + 1;
         for (; m < n && keys_[m] <= stop; ++m) f(k, m, 0.0);

@@ -435,7 +435,10 @@ double ContactScheduler::find_bed_candidates(ParticleArrays& s, std::size_t firs
     }
     std::vector<Candidate>& found = found_[std::size_t(thread_id())];
     for (std::size_t c = 0; c < count; ++c) {
-        if (c + kPrefetchAhead < count) prefetch_particle(s, picked[c + kPrefetchAhead]);
+        if (c + kPrefetchAhead < count) {
+            prefetch_particle(s, picked[c + kPrefetchAhead]);
+            prefetch(&path_of_[picked[c + kPrefetchAhead]]);  // path() reads it first
+        }
         schedule_bed(s, picked[c], found);
     }
     return worst;
@@ -484,7 +487,8 @@ void ContactScheduler::find_pair_candidates(const ParticleArrays& s) {
                 // visit()'s tests, and in paper timing schedule_pair's first, evaluated
                 // whole and joined without branches: each is a coin toss for the pairs
                 // swept, and a mispredicted branch cost more than the rest of the test.
-                const auto pair = [&](std::size_t k, std::size_t m, double shift) {
+                const auto pair = [&](std::size_t k, std::size_t m, double shift)
+                    __attribute__((always_inline)) {
                     const std::uint32_t i = order[k], j = order[m];
                     const bool live = (resting[i] | resting[j]) == 0;
                     const double dx = keys[k] - keys[m] - shift, dy = y[i] - y[j];
