@@ -837,9 +837,11 @@ void ContactScheduler::resolve(ParticleArrays& s, double t, double dt, double ma
             p.hi = box.x_hi;
         }
     }
-    if (dense_mode_) prepare_dense(s);
-    bed_seconds_ += seconds_since(t_start);
-    t_start = Clock::now();
+    if (dense_mode_) {
+        prepare_dense(s);
+        bed_seconds_ += seconds_since(t_start);
+        t_start = Clock::now();  // (the other timings' bed work is in Engine::integrate)
+    }
     find_pair_candidates(s);
 
     // Lanes: with threads, a large system, chord paths (paper and ordered timing; dense

@@ -91,8 +91,10 @@ void Engine::step(std::uint64_t step_index, bool counting) {
 
     auto t0 = Clock::now();
     if (scene_.effects.turbulence) update_turbulence(scene_, state_, dt_, domain_);  // flow
-    times_.forces_integration += seconds_since(t0);
-    const double excursion = integrate(t);  // forces, integrator, and the bed's candidates
+    const auto flow_done = Clock::now();
+    times_.forces_integration += std::chrono::duration<double>(flow_done - t0).count();
+    // Forces, integrator, and the bed's candidates.
+    const double excursion = integrate(t, flow_done);
 
     scheduler_.resolve(state_, t, dt_, excursion, events_);  // bed rebound and collisions
 
@@ -108,7 +110,7 @@ void Engine::step(std::uint64_t step_index, bool counting) {
     if (nan_count_ > 0) diverged(t + dt_);
 }
 
-double Engine::integrate(double t) {
+double Engine::integrate(double t, Clock::time_point start) {
     // Chunk by chunk, the integrator and then the search for bed contacts, which reads
     // the chunk's new end states while they are still in cache: as a pass of its own it
     // read them back from memory at N >= 1e5. Returns the largest excursion in x.
@@ -116,30 +118,39 @@ double Engine::integrate(double t) {
     if (pass_seconds_.size() < std::size_t(max_threads()))
         pass_seconds_.resize(std::size_t(max_threads()));
     for (ThreadSeconds& ts : pass_seconds_) ts = ThreadSeconds{};
+    // On one thread each chunk starts when the last ended: two clock reads a chunk, as many
+    // as the two stages took apart (at 8 particles a step, each read shows).
+    const bool serial = n < kParallelMin;
+    Clock::time_point serial_clock = start;
     std::atomic<std::size_t> lost{0};
-    const auto t0 = Clock::now();
     const double excursion = max_over_chunks(n, 0.0, [&](std::size_t first, std::size_t last) {
-        const auto start = Clock::now();
+        const auto begin = serial ? serial_clock : Clock::now();
         const std::size_t bad =
             dynamics_.advance_chunk(physics_, dynamics_.rk45, state_, dt_, first, last);
         const auto integrated = Clock::now();
         ThreadSeconds& ts = pass_seconds_[std::size_t(thread_id())];
-        ts.integrator += std::chrono::duration<double>(integrated - start).count();
-        if (bad > 0) {  // diverged: no contacts are sought from such states
+        ts.integrator += std::chrono::duration<double>(integrated - begin).count();
+        double worst = 0.0;
+        if (bad > 0)  // diverged: no contacts are sought from such states
             lost += bad;
-            return 0.0;
-        }
-        const double worst = scheduler_.find_bed_candidates(state_, first, last);
-        ts.bed += seconds_since(integrated);
+        else
+            worst = scheduler_.find_bed_candidates(state_, first, last);
+        const auto done = Clock::now();
+        ts.bed += std::chrono::duration<double>(done - integrated).count();
+        if (serial) serial_clock = done;
         return worst;
     });
-    // The pass's wall time, split between the two stages as their thread times are.
-    const double wall = seconds_since(t0);
     double integrator = 0, bed = 0;
     for (const ThreadSeconds& ts : pass_seconds_) integrator += ts.integrator, bed += ts.bed;
-    const double bed_share = integrator + bed > 0 ? bed / (integrator + bed) : 0.0;
-    times_.forces_integration += wall * (1.0 - bed_share);
-    scheduler_.add_bed_seconds(wall * bed_share);
+    if (!serial) {
+        // The pass's wall time, split between the two stages as their thread times are.
+        const double wall = seconds_since(start);
+        const double bed_share = integrator + bed > 0 ? bed / (integrator + bed) : 0.0;
+        integrator = wall * (1.0 - bed_share);
+        bed = wall * bed_share;
+    }
+    times_.forces_integration += integrator;
+    scheduler_.add_bed_seconds(bed);
     if (lost > 0) {
         nan_count_ += lost;
         diverged(t + dt_);

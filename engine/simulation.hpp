@@ -5,6 +5,7 @@
 // contact scheduler), then boundaries, then statistics.
 #pragma once
 #include <atomic>
+#include <chrono>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -69,7 +70,7 @@ class Engine {
     // Moves every per-particle array into the broad phase's x order.
     void sort_storage();
     // The integrator's pass, with the bed candidates of each chunk; throws if it diverged.
-    double integrate(double t);
+    double integrate(double t, std::chrono::steady_clock::time_point start);
     // The end-of-step pass: each chunk of particles once, while it is in cache.
     void end_of_step(bool counting);
     std::size_t apply_boundaries(std::size_t first, std::size_t last);

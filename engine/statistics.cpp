@@ -6,6 +6,7 @@
 #include "engine/parallel.hpp"
 #include "engine/physics.hpp"
 #include "engine/prefetch.hpp"
+#include "engine/simd_math.hpp"
 
 namespace bedload {
 
@@ -190,7 +191,7 @@ void Statistics::sample_chunk(const ParticleArrays& s, std::size_t first, std::s
     std::uint32_t* __restrict bin = bin_scratch_[std::size_t(thread_id())].data();
     const double overflow_bin = double(bins), resting_bin = double(bins + 1);
     double samples = 0, sum_u = 0;
-#pragma omp simd reduction(+ : samples, sum_u)
+#pragma omp simd simdlen(kSimdLanes) reduction(+ : samples, sum_u)
     for (std::size_t c = 0; c < last - first; ++c) {
         const std::size_t i = first + c;
         peak[i] = std::max(peak[i], y[i]);
