@@ -566,7 +566,13 @@ void ContactScheduler::collect_candidates(Lane& L) {
     // lane is cleared at the start of the step, and again when undone.)
     const bool split = active_lanes_ > 1;
     for (const std::vector<Candidate>& found : found_)
-        for (const Candidate& c : found) {
+        for (std::size_t k = 0; k < found.size(); ++k) {
+            const Candidate& c = found[k];
+            if (split && k + 2 * kPrefetchAhead < found.size()) {
+                // A lane asks each candidate's place: scattered reads, 18 ns each unasked.
+                broad_.prefetch_place(found[k + 2 * kPrefetchAhead].i);
+                broad_.prefetch_place(found[k + 2 * kPrefetchAhead].j);
+            }
             if (split && !in_lane(L, broad_.place(c.i))) continue;
             if (split && c.j != c.i && !in_lane(L, broad_.place(c.j))) L.conflict = true;
             L.initial.push_back(key_of(c, std::uint32_t(L.pool.size())));
