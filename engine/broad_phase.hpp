@@ -37,8 +37,8 @@ class BroadPhase {
         // Each chunk of places is sorted on its own (in parallel), then the seams: the
         // few elements that belong before a chunk's start. A shuffled order (a first step,
         // say) would make it O(N^2): past a budget of moves, sort from scratch instead.
-        // Every way gives the one order by (x, index).
-        gather_keys(x);
+        // Every way gives the one order by (x, index). Each chunk's keys are gathered
+        // in the chunk's own pass (one parallel region, not two).
         const auto before = [&](std::size_t a, std::size_t b) {  // place a sorts before b
             return keys_[a] < keys_[b] || (keys_[a] == keys_[b] && order_[a] < order_[b]);
         };
@@ -62,6 +62,7 @@ class BroadPhase {
         };
         std::atomic<bool> too_far{false};
         for_chunks(n, [&](std::size_t first, std::size_t last) {
+            gather_keys(x, first, last);
             std::size_t moves = 0;
             const std::size_t budget = 16 * (last - first) + 64;
             // Most runs of places are still in order: a vector test finds those, and only
@@ -92,8 +93,8 @@ class BroadPhase {
             std::sort(order_.begin(), order_.end(), [&](std::uint32_t a, std::uint32_t b) {
                 return x[a] < x[b] || (x[a] == x[b] && a < b);
             });
-            gather_keys(x);
             for_chunks(n, [&](std::size_t first, std::size_t last) {
+                gather_keys(x, first, last);
                 for (std::size_t k = first; k < last; ++k) place_[order_[k]] = std::uint32_t(k);
             });
         }
@@ -248,14 +249,13 @@ class BroadPhase {
     // Places tested at once for being in order already (build).
     static constexpr std::size_t kSortedRun = 16;
 
-    void gather_keys(const std::vector<double>& x) {
-        for_chunks(order_.size(), [&](std::size_t first, std::size_t last) {
-            const std::uint32_t* __restrict order = order_.data() + first;
-            double* __restrict keys = keys_.data() + first;
-            const double* __restrict from = x.data();
+    // keys[k] = x[order[k]] for the places [first, last).
+    void gather_keys(const std::vector<double>& x, std::size_t first, std::size_t last) {
+        const std::uint32_t* __restrict order = order_.data() + first;
+        double* __restrict keys = keys_.data() + first;
+        const double* __restrict from = x.data();
 #pragma omp simd
-            for (std::size_t c = 0; c < last - first; ++c) keys[c] = from[order[c]];
-        });
+        for (std::size_t c = 0; c < last - first; ++c) keys[c] = from[order[c]];
     }
 
     bool all_pairs_;
