@@ -69,11 +69,7 @@ class BroadPhase {
             // the others are walked. (Each element walked cost a branch and two loads.)
             std::size_t k = first + 1;
             for (; k + kSortedRun <= last && moves <= budget; k += kSortedRun) {
-                bool in_order = true;
-#pragma omp simd reduction(& : in_order)
-                for (std::size_t c = 0; c < kSortedRun; ++c)
-                    in_order &= keys_[k + c - 1] < keys_[k + c];
-                if (in_order) continue;  // insert() would leave each where it is
+                if (run_in_order(k)) continue;  // insert() would leave each where it is
                 for (std::size_t c = 0; c < kSortedRun; ++c) moves += insert(k + c, first);
             }
             for (; k < last && moves <= budget; ++k) moves += insert(k, first);
@@ -100,9 +96,7 @@ class BroadPhase {
         }
     }
 
-    std::size_t size() const {
-        return order_.size();
-    }
+    std::size_t size() const { return order_.size(); }
 
     // The storage was just moved into this order (Engine::sort_storage): place k now holds
     // particle k. The keys stay, as the previous step's start x of each place.
@@ -190,12 +184,8 @@ class BroadPhase {
         }
     }
 
-    const std::vector<std::uint32_t>& order() const {
-        return order_;
-    }
-    std::uint32_t place(std::uint32_t i) const {
-        return place_[i];
-    }  // i's sorted place
+    const std::vector<std::uint32_t>& order() const { return order_; }
+    std::uint32_t place(std::uint32_t i) const { return place_[i]; }  // i's sorted place
 
     // Walks the places before k, nearest first (scan_back), or k and the places after it
     // (scan_from), as f(m, offset): x_m + offset is the start x of m's image on k's side
@@ -238,16 +228,20 @@ class BroadPhase {
         prefetch(&keys_[k]);
         prefetch(&order_[k]);
     }
-    const std::vector<double>& keys() const {
-        return keys_;
-    }
-    bool all_pairs() const {
-        return all_pairs_;
-    }
+    const std::vector<double>& keys() const { return keys_; }
+    bool all_pairs() const { return all_pairs_; }
 
   private:
     // Places tested at once for being in order already (build).
     static constexpr std::size_t kSortedRun = 16;
+
+    // Whether keys[k - 1] < keys[k] < ... < keys[k + kSortedRun - 1], in one vector test.
+    bool run_in_order(std::size_t k) const {
+        bool in_order = true;
+#pragma omp simd reduction(& : in_order)
+        for (std::size_t c = 0; c < kSortedRun; ++c) in_order &= keys_[k + c - 1] < keys_[k + c];
+        return in_order;
+    }
 
     // keys[k] = x[order[k]] for the places [first, last).
     void gather_keys(const std::vector<double>& x, std::size_t first, std::size_t last) {

@@ -137,15 +137,6 @@ struct Kernel {
         }
     }
 
-    static std::size_t advance(const Physics& p, const Rk45Control& c, ParticleArrays& s,
-                               double dt) {
-        std::atomic<std::size_t> diverged{0};
-        for_chunks(s.size(), [&](std::size_t first, std::size_t last) {
-            diverged += advance_chunk(p, c, s, dt, first, last);
-        });
-        return diverged.load();
-    }
-
     static void step_one(const Physics& p, const Rk45Control& c, const ParticleArrays& s,
                          std::size_t i, double dt, double& x, double& y, double& u, double& v) {
         const Accel accel{p};
@@ -173,8 +164,7 @@ struct Kernel {
 template <IntegratorKind Kind, bool... Flags>
 Dynamics make() {
     using K = Kernel<Kind, Flags...>;
-    Dynamics d{&K::advance, &K::step_one, &K::acceleration, {}};
-    d.advance_chunk = &K::advance_chunk;
+    Dynamics d{&K::advance_chunk, &K::step_one, &K::acceleration, {}};
     if constexpr (Kind == IntegratorKind::rk45) d.dense_path = &K::dense_path;
     return d;
 }
@@ -220,6 +210,15 @@ Dynamics select_forces(const Effects& e) {
 }
 
 }  // namespace
+
+std::size_t Dynamics::advance(const Physics& p, const Rk45Control& c, ParticleArrays& s,
+                              double dt) const {
+    std::atomic<std::size_t> diverged{0};
+    for_chunks(s.size(), [&](std::size_t first, std::size_t last) {
+        diverged += advance_chunk(p, c, s, dt, first, last);
+    });
+    return diverged.load();
+}
 
 Dynamics select_dynamics(const Scene& scene) {
     Dynamics d{};

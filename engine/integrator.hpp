@@ -192,10 +192,9 @@ inline bool within_step_bounds(double dt, double x0, double y0, double x, double
            std::abs(y - y0) < limit * dt;
 }
 
-// Advances every particle from (x, y, u, v) to (x_end, ...); resting particles stay put.
-// Returns how many particles left within_step_bounds (0 unless the step diverged).
-using AdvanceFn = std::size_t (*)(const Physics&, const Rk45Control&, ParticleArrays&, double dt);
-// The same for the particles [first, last) of one chunk (parallel.hpp), on the calling thread.
+// Advances the particles [first, last) of one chunk (parallel.hpp), on the calling thread,
+// from (x, y, u, v) to (x_end, ...); resting particles stay put. Returns how many left
+// within_step_bounds (0 unless the step diverged).
 using AdvanceChunkFn = std::size_t (*)(const Physics&, const Rk45Control&, ParticleArrays&,
                                        double dt, std::size_t first, std::size_t last);
 // The same for one particle i starting from the given state (dense contact timing).
@@ -212,12 +211,15 @@ using DensePathFn = void (*)(const Physics&, const Rk45Control&, const ParticleA
 
 // The kernels specialised for one integrator and one force set.
 struct Dynamics {
-    AdvanceFn advance;
+    AdvanceChunkFn advance_chunk;
     StepOneFn step_one;
     AccelFn acceleration;
     Rk45Control rk45;
     DensePathFn dense_path = nullptr;  // set for rk45 only
-    AdvanceChunkFn advance_chunk = nullptr;
+
+    // advance_chunk over every chunk, on the threads (the engine fuses it with the bed
+    // candidates' search instead: Engine::integrate).
+    std::size_t advance(const Physics& p, const Rk45Control& c, ParticleArrays& s, double dt) const;
 };
 
 Dynamics select_dynamics(const Scene& scene);

@@ -458,55 +458,45 @@ void ContactScheduler::find_pair_candidates(const ParticleArrays& s) {
         max_over_chunks(s.size(), counters_.max_overlap, [&](std::size_t first, std::size_t last) {
             std::vector<Candidate>& found = found_[std::size_t(thread_id())];
             double overlap = 0.0;
+            const double* __restrict xe = s.x_end.data();
+            const double* __restrict y = s.y.data();
+            const double* __restrict ye = s.y_end.data();
+            const std::uint8_t* __restrict resting = s.resting.data();
+            constexpr double end_margin = 1.0 + 1e-6;  // x + (x_end - x) is x_end to an ulp of x
+            // A pair of places within reach, with its particles' swept x ranges: the residual
+            // overlap at the start, then the candidate's tests. The x ranges, on the nearest
+            // image, come within d; for chords the swept heights too, and in paper timing
+            // schedule_pair's end test, with a margin for its rounding (a filter only:
+            // schedule_pair decides). All are evaluated and joined without branches: each is
+            // a coin toss for the pairs swept, and a mispredicted branch cost more than the
+            // rest of the test. Resting particles are no one's partners.
             const auto visit = [&](std::size_t k, std::size_t m, double shift, double lo_i,
-                                   double hi_i, double lo_j, double hi_j) {
+                                   double hi_i, double lo_j, double hi_j, bool chords)
+                __attribute__((always_inline)) {
                 const std::uint32_t i = order[k], j = order[m];
-                if (keys[m] + shift - keys[k] < d) {
-                    const double dx = keys[k] - keys[m] - shift, dy = s.y[i] - s.y[j];
-                    const double gap2 = dx * dx + dy * dy;  // the root only for an overlap
-                    if (gap2 < d * d) overlap = std::max(overlap, d - std::sqrt(gap2));
+                const bool live = (resting[i] | resting[j]) == 0;
+                const double dx = keys[k] - keys[m] - shift, dy = y[i] - y[j];
+                const double gap2 = dx * dx + dy * dy;
+                const bool overlapping = live & (keys[m] + shift - keys[k] < d) & (gap2 < d * d);
+                overlap = std::max(overlap, overlapping ? d - std::sqrt(gap2) : 0.0);
+                bool near = live & !(lo_j + shift > hi_i + d) & !(lo_i > hi_j + shift + d);
+                if (chords) {
+                    const bool y_near = !(std::min(y[j], ye[j]) > std::max(y[i], ye[i]) + d) &
+                                        !(std::min(y[i], ye[i]) > std::max(y[j], ye[j]) + d);
+                    const double ex = xe[i] - xe[j] - shift, ey = ye[i] - ye[j];
+                    const bool ends_near = !paper_mode_ | (ex * ex + ey * ey < end_margin * d * d);
+                    near = near & y_near & ends_near;
                 }
-                // The swept x ranges, on the nearest image, must come within d, and (for
-                // chords) the swept heights too.
-                if (lo_j + shift > hi_i + d || lo_i > hi_j + shift + d) return;
-                if (path_of_[i] < 0 && path_of_[j] < 0 &&
-                    (std::min(s.y[j], s.y_end[j]) > std::max(s.y[i], s.y_end[i]) + d ||
-                     std::min(s.y[i], s.y_end[i]) > std::max(s.y[j], s.y_end[j]) + d))
-                    return;
-                schedule_pair(s, no_pairs_done, i, j, found);
+                if (near) schedule_pair(s, no_pairs_done, i, j, found);
             };
             if (!dense_mode_) {
                 // No particle has a record yet: every path is its chord, and x_start is
                 // the sorted key, so the sweep reads only the keys and x_end.
-                const double* __restrict xe = s.x_end.data();
-                const std::uint8_t* __restrict resting = s.resting.data();
-                const double* __restrict y = s.y.data();
-                const double* __restrict ye = s.y_end.data();
-                constexpr double end_margin =
-                    1.0 + 1e-6;  // x + (x_end - x) is x_end within an ulp of x
-                // visit()'s tests, and in paper timing schedule_pair's first, evaluated
-                // whole and joined without branches: each is a coin toss for the pairs
-                // swept, and a mispredicted branch cost more than the rest of the test.
                 const auto pair = [&](std::size_t k, std::size_t m, double shift)
                     __attribute__((always_inline)) {
                     const std::uint32_t i = order[k], j = order[m];
-                    const bool live = (resting[i] | resting[j]) == 0;
-                    const double dx = keys[k] - keys[m] - shift, dy = y[i] - y[j];
-                    const double gap2 = dx * dx + dy * dy;
-                    const bool overlapping =
-                        live & (keys[m] + shift - keys[k] < d) & (gap2 < d * d);
-                    overlap = std::max(overlap, overlapping ? d - std::sqrt(gap2) : 0.0);
-                    const double lo_i = std::min(keys[k], xe[i]), hi_i = std::max(keys[k], xe[i]);
-                    const double lo_j = std::min(keys[m], xe[j]), hi_j = std::max(keys[m], xe[j]);
-                    const bool x_near = !(lo_j + shift > hi_i + d) & !(lo_i > hi_j + shift + d);
-                    const bool y_near = !(std::min(y[j], ye[j]) > std::max(y[i], ye[i]) + d) &
-                                        !(std::min(y[i], ye[i]) > std::max(y[j], ye[j]) + d);
-                    // schedule_pair's end test, with a margin for its rounding: only a
-                    // filter, and schedule_pair decides.
-                    const double ex = xe[i] - xe[j] - shift, ey = ye[i] - ye[j];
-                    const bool ends_near = !paper_mode_ | (ex * ex + ey * ey < end_margin * d * d);
-                    if (live & x_near & y_near & ends_near)
-                        schedule_pair(s, no_pairs_done, i, j, found);
+                    visit(k, m, shift, std::min(keys[k], xe[i]), std::max(keys[k], xe[i]),
+                          std::min(keys[m], xe[j]), std::max(keys[m], xe[j]), true);
                 };
                 const auto limit = [&](std::size_t k) {
                     const std::uint32_t i = order[k];
@@ -536,8 +526,8 @@ void ContactScheduler::find_pair_candidates(const ParticleArrays& s) {
                     picked[count] = std::uint32_t(k);
                     count += (keys[k + 1] <= hi[k - first]) & (resting[order[k]] == 0);
                 }
-                for (std::size_t k = inner; k < last;
-                     ++k) {  // the last place: its next is an image
+                // The last place: its next is an image.
+                for (std::size_t k = inner; k < last; ++k) {
                     picked[count] = std::uint32_t(k);
                     count += (broad_.next_key(k) <= hi[k - first]) & (resting[order[k]] == 0);
                 }
@@ -552,9 +542,10 @@ void ContactScheduler::find_pair_candidates(const ParticleArrays& s) {
                     return s.resting[i] ? -inf : hull_hi(s, i) + reach;
                 },
                 [&](std::size_t k, std::size_t m, double shift) {
+                    // Dense timing: every path is a record, none a chord.
                     const std::uint32_t i = order[k], j = order[m];
-                    if (s.resting[i] || s.resting[j]) return;
-                    visit(k, m, shift, hull_lo(s, i), hull_hi(s, i), hull_lo(s, j), hull_hi(s, j));
+                    visit(k, m, shift, hull_lo(s, i), hull_hi(s, i), hull_lo(s, j), hull_hi(s, j),
+                          false);
                 });
             return overlap;
         });

@@ -43,8 +43,8 @@ class ContactScheduler {
     // The integrator, needed by dense timing to integrate the motion after a contact.
     void set_dynamics(const Dynamics& dynamics) { dynamics_ = &dynamics; }
 
-    // Start of a step: relaunches resting particles (spec 1.6 step 5) and measures the
-    // overlap left by the previous step.
+    // Start of a step: empties the step's working sets, sorts the broad phase and relaunches
+    // resting particles (spec 1.6 step 5).
     void begin_step(ParticleArrays& s, double t, std::vector<Event>& events);
 
     // After the integrator, for the particles [first, last) (the engine's pass over each
