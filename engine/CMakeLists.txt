@@ -7,3 +7,7 @@ target_link_libraries(bedload_engine PUBLIC bedload_flags Eigen3::Eigen yaml-cpp
 if(OpenMP_CXX_FOUND)
   target_link_libraries(bedload_engine PUBLIC OpenMP::OpenMP_CXX)
 endif()
+# The exponential integrator's phi functions compute both the series and the closed form
+# and select one; GCC 12's tree-sink pass moves the expm1 call back into a branch, which
+# AVX2 loops cannot if-convert, so the whole kernel ran scalar (`VectorKernels` test).
+set_source_files_properties(integrator.cpp PROPERTIES COMPILE_OPTIONS -fno-tree-sink)

@@ -16,10 +16,12 @@ struct Physics;
 
 // phi1(z) = (1 - e^-z)/z and phi2(z) = (z - 1 + e^-z)/z^2, accurate down to z = 0.
 [[gnu::always_inline]] inline double phi1(double z) {
-    return std::abs(z) < 1e-4 ? 1.0 - z / 2.0 + z * z / 6.0 : -std::expm1(-z) / z;
+    const double series = 1.0 - z / 2.0 + z * z / 6.0, closed = -std::expm1(-z) / z;
+    return std::abs(z) < 1e-4 ? series : closed;
 }
 [[gnu::always_inline]] inline double phi2(double z) {
-    return std::abs(z) < 1e-3 ? 0.5 - z / 6.0 + z * z / 24.0 : (z + std::expm1(-z)) / (z * z);
+    const double series = 0.5 - z / 6.0 + z * z / 24.0, closed = (z + std::expm1(-z)) / (z * z);
+    return std::abs(z) < 1e-3 ? series : closed;
 }
 
 // One fixed step of (x, y, u, v)' = (u, v, a(y, u, v)).
@@ -188,8 +190,8 @@ inline int integrate_rk45(const Accel& accel, const Rk45Control& c, double fu, d
 inline bool within_step_bounds(double dt, double x0, double y0, double x, double y, double u,
                                double v) {
     constexpr double limit = 1e3;  // [m/s]
-    return std::abs(u) < limit && std::abs(v) < limit && std::abs(x - x0) < limit * dt &&
-           std::abs(y - y0) < limit * dt;
+    return (std::abs(u) < limit) & (std::abs(v) < limit) & (std::abs(x - x0) < limit * dt) &
+           (std::abs(y - y0) < limit * dt);
 }
 
 // Advances the particles [first, last) of one chunk (parallel.hpp), on the calling thread,

@@ -188,7 +188,7 @@ std::size_t Engine::apply_boundaries(std::size_t first, std::size_t last) {
     for (std::size_t i = first; i < last; ++i) {
         const double sum = x[i] + y[i] + u[i] + v[i];
         lost += sum - sum == 0.0 ? 0.0 : 1.0;  // inf or NaN somewhere
-        outside += periodic && !(x[i] >= 0.0 && x[i] < length) ? 1.0 : 0.0;
+        outside += periodic & !((x[i] >= 0.0) & (x[i] < length)) ? 1.0 : 0.0;  // no branch
     }
     if (outside > 0.0)
         for (std::size_t i = first; i < last; ++i)

@@ -34,3 +34,9 @@ set_tests_properties(ArchCompare.BuildOtherCli PROPERTIES
   FIXTURES_SETUP other_arch_cli RUN_SERIAL TRUE TIMEOUT 1800)
 gtest_discover_tests(bedload_arch_tests DISCOVERY_TIMEOUT 60
   PROPERTIES FIXTURES_REQUIRED other_arch_cli TIMEOUT 300)
+
+# The vector loops' generated code (tests/check_vector_code.sh): the kernels call libmvec.
+add_test(NAME GeneratedCode.VectorLoopsStayVector
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_vector_code.sh
+                 $<TARGET_FILE:bedload_engine> ${BEDLOAD_ARCH})
+set_tests_properties(GeneratedCode.VectorLoopsStayVector PROPERTIES SKIP_RETURN_CODE 77)

@@ -92,8 +92,10 @@ TEST(Kernels, TheStepCallsTheVectorLogForEveryParticle) {
         EXPECT_NEAR(s.u_end[i], scalar, 1e-14 * std::abs(scalar));
     }
     RecordProperty("lanes_differing_from_scalar_log", int(differ));
-#if defined(__AVX512F__)
-    // On this machine's build (AVX-512) the two logs are known to differ on such inputs.
+#if defined(__AVX2__)
+    // With AVX2 or AVX-512 the vector and scalar logs are known to differ on such inputs.
+    // (Until session 8 this asked only AVX-512 builds, and the AVX2 build's kernel ran scalar
+    // unnoticed: tests/check_vector_code.sh now reads the generated code too.)
     EXPECT_GT(differ, 0u) << "the kernel did not call the vector log";
 #else
     if (differ == 0)
