@@ -1,7 +1,7 @@
 // Vector math for the inner loops: glibc's libmvec provides SIMD variants of log,
 // exp and expm1 (within 4 ulp), but <math.h> declares them only under -ffast-math.
 // Declaring them here, with -fno-math-errno, lets `#pragma omp simd` loops call
-// _ZGVeN8v_log and friends instead of the scalar function.
+// _ZGVeN8v_log (AVX-512), _ZGVdN4v_log (AVX2) and friends instead of the scalar function.
 //
 // Determinism: the vector and scalar variants may differ in the last bit, so a loop
 // that uses them must give every particle the same code path, whatever the thread
