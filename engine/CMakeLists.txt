@@ -9,5 +9,5 @@ if(OpenMP_CXX_FOUND)
 endif()
 # The exponential integrator's phi functions compute both the series and the closed form
 # and select one; GCC 12's tree-sink pass moves the expm1 call back into a branch, which
-# AVX2 loops cannot if-convert, so the whole kernel ran scalar (`VectorKernels` test).
+# AVX2 loops cannot if-convert, and the exponential kernel ran scalar (check_simd_loops.py).
 set_source_files_properties(integrator.cpp PROPERTIES COMPILE_OPTIONS -fno-tree-sink)

@@ -236,11 +236,14 @@ class BroadPhase {
     static constexpr std::size_t kSortedRun = 16;
 
     // Whether keys[k - 1] < keys[k] < ... < keys[k + kSortedRun - 1], in one vector test.
+    // (GCC 12 vectorises an int | reduction here, not a bool & one: until session 8 this
+    // ran as 16 scalar compares.)
     bool run_in_order(std::size_t k) const {
-        bool in_order = true;
-#pragma omp simd reduction(& : in_order)
-        for (std::size_t c = 0; c < kSortedRun; ++c) in_order &= keys_[k + c - 1] < keys_[k + c];
-        return in_order;
+        const double* __restrict key = keys_.data() + k;
+        int out_of_order = 0;
+#pragma omp simd reduction(| : out_of_order)
+        for (std::size_t c = 0; c < kSortedRun; ++c) out_of_order |= !(key[c - 1] < key[c]);
+        return out_of_order == 0;
     }
 
     // keys[k] = x[order[k]] for the places [first, last).

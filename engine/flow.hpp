@@ -14,12 +14,10 @@ struct LogLawFlow {
     double roughness = 1;  // ks (assumption: d)
 
     // U(y) = (u*/kappa) ln(30 (y - y0) / ks) where 30 (y - y0) > ks, else 0. Written
-    // without a branch (ln 1 = 0), so that vector loops call the vector log. The clamp is
-    // std::max's select, spelled out: GCC 12 vectorises std::max(arg, 1.0) for AVX-512
-    // but not for AVX2, whose loop then called the scalar log (`Kernels.VectorLog`).
+    // without a branch (ln 1 = 0), so that vector loops call the vector log.
     [[gnu::always_inline]] double velocity(double y) const {
         const double arg = 30.0 * (y - origin) / roughness;
-        return (u_star / kappa) * std::log(arg < 1.0 ? 1.0 : arg);
+        return (u_star / kappa) * std::log(std::max(arg, 1.0));
     }
 };
 

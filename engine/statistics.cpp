@@ -189,8 +189,7 @@ void Statistics::sample_chunk(const ParticleArrays& s, std::size_t first, std::s
     // (as bin_of; `bins` for the overflow, one more for a resting particle), then the
     // histogram. In one scalar loop the running sums chained each particle to the last.
     // Written so that AVX2 vectorises it too, without AVX-512's masks: no branch around a
-    // division or a sum (an FP operation in a branch cannot be if-converted), the flag
-    // compared in double lanes, and the bin converted through int32.
+    // division or a sum (GCC 12 does not if-convert an FP operation that may trap).
     std::uint32_t* __restrict bin = bin_scratch_[std::size_t(thread_id())].data();
     const double overflow_bin = double(bins), resting_bin = double(bins + 1);
     double samples = 0, sum_u = 0;
@@ -201,7 +200,7 @@ void Statistics::sample_chunk(const ParticleArrays& s, std::size_t first, std::s
         const double moving = 1.0 - double(resting[i]);  // 1 or 0
         const double q = (y[i] < 0.0 ? 0.0 : y[i]) / width;
         const double k = q < overflow_bin ? q : overflow_bin;  // NaN overflows too
-        bin[c] = std::uint32_t(std::int32_t(moving != 0.0 ? k : resting_bin));
+        bin[c] = std::uint32_t(moving != 0.0 ? k : resting_bin);
         samples += moving;
         sum_u += moving * u[i];  // a resting particle has u = 0: it adds exactly 0
     }

@@ -40,3 +40,8 @@ add_test(NAME GeneratedCode.VectorLoopsStayVector
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_vector_code.sh
                  $<TARGET_FILE:bedload_engine> ${BEDLOAD_ARCH})
 set_tests_properties(GeneratedCode.VectorLoopsStayVector PROPERTIES SKIP_RETURN_CODE 77)
+add_test(NAME GeneratedCode.EveryOmpSimdLoopIsVectorised
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_simd_loops.py ${CMAKE_BINARY_DIR}
+                 ${CMAKE_SOURCE_DIR} ${BEDLOAD_ARCH})
+set_tests_properties(GeneratedCode.EveryOmpSimdLoopIsVectorised PROPERTIES
+  SKIP_RETURN_CODE 77 TIMEOUT 600)
