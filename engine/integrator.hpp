@@ -15,6 +15,8 @@ namespace bedload {
 struct Physics;
 
 // phi1(z) = (1 - e^-z)/z and phi2(z) = (z - 1 + e^-z)/z^2, accurate down to z = 0.
+// Both forms are computed and one selected: a branch around expm1 keeps AVX2 loops scalar
+// (with -fno-tree-sink, engine/CMakeLists.txt; tests/check_simd_loops.py).
 [[gnu::always_inline]] inline double phi1(double z) {
     const double series = 1.0 - z / 2.0 + z * z / 6.0, closed = -std::expm1(-z) / z;
     return std::abs(z) < 1e-4 ? series : closed;

@@ -57,7 +57,8 @@ def main():
     for e in commands:
         if os.path.dirname(os.path.abspath(e["file"])) != os.path.abspath(engine):
             continue
-        text = open(e["file"], encoding="utf-8").read()
+        with open(e["file"], encoding="utf-8") as f:
+            text = f.read()
         if os.path.basename(e["file"]) in loops or any(f'engine/{h}"' in text for h in headers):
             entries.append(e)
     with ThreadPoolExecutor(max_workers=2) as pool:
