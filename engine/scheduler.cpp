@@ -26,11 +26,9 @@ std::uint64_t pair_key(std::uint32_t i, std::uint32_t j) {
 // index, and without this each is a separate miss (the bed stage at N >= 1e5).
 void prefetch_particle(const ParticleArrays& s, std::uint32_t i) {
     for (const std::vector<double>* a :
-         {&s.x, &s.y, &s.u, &s.v, &s.x_end, &s.y_end, &s.u_end, &s.v_end, &s.patch_origin})
+         {&s.x, &s.y, &s.u, &s.v, &s.x_end, &s.y_end, &s.u_end, &s.v_end})
         prefetch(a->data() + i);
-    prefetch(s.id.data() + i);
-    prefetch(s.draws.data() + i);
-    prefetch(s.patch_count.data() + i);
+    prefetch(s.contact.data() + i);
     prefetch(s.patch_active.data() + i);
     prefetch(s.resting.data() + i);
 }
@@ -147,7 +145,7 @@ void ContactScheduler::begin_step(ParticleArrays& s, double t, std::vector<Event
     for (std::size_t k = next_resting(0); k < n; k = next_resting(k + 1))
         relaunch_order_.push_back(std::uint32_t(k));
     std::sort(relaunch_order_.begin(), relaunch_order_.end(),
-              [&](std::uint32_t a, std::uint32_t b) { return s.id[a] < s.id[b]; });
+              [&](std::uint32_t a, std::uint32_t b) { return s.id(a) < s.id(b); });
     for (const std::uint32_t i : relaunch_order_) {
         bool blocked = false;
         if (pairs_on_) {
@@ -205,8 +203,7 @@ void ContactScheduler::save(Lane& L, const ParticleArrays& s, std::uint32_t i) {
     // Before its first contact of the step a particle has no record (paper and ordered
     // timing), so that is when its fields are saved; one lane is never undone.
     if (active_lanes_ == 1 || path_of_[i] >= 0) return;
-    L.saved.push_back(
-        Saved{i, s.resting[i], s.patch_active[i], s.patch_origin[i], s.patch_count[i], s.draws[i]});
+    L.saved.push_back(Saved{i, s.resting[i], s.patch_active[i], s.contact[i]});
 }
 
 void ContactScheduler::push(Lane& L, const Candidate& c) {
@@ -227,14 +224,16 @@ void ContactScheduler::schedule_bed(ParticleArrays& s, std::uint32_t i,
         const double r_cross = first_descent_to(sg, level, sg.r0);
         const double x_cross = sg.position(r_cross >= 0.0 ? r_cross : sg.r0).x();
         s.patch_active[i] = 1;
-        s.patch_origin[i] = x_cross - rng.uniform() * bed_.spacing;
-        ++s.patch_count[i];
+        ContactFields& f = s.contact[i];
+        f.patch_origin = x_cross - rng.uniform() * bed_.spacing;
+        ++f.patch_count;
     }
-    const BedPatch patch{s.patch_origin[i], s.id[i], s.patch_count[i]};
-    const BedContact hit = find_bed_contact(bed_, sg, sg.r0, &patch, rng, s.patch_count[i]);
+    const ContactFields& f = s.contact[i];
+    const BedPatch patch{f.patch_origin, f.id, f.patch_count};
+    const BedContact hit = find_bed_contact(bed_, sg, sg.r0, &patch, rng, f.patch_count);
     if (hit.r < 0.0) return;
     const std::uint32_t v = version(i);
-    const auto number = std::uint32_t(s.id[i]);
+    const auto number = std::uint32_t(f.id);
     out.push_back(Candidate{hit.r, 0, i, i, number, number, v, v, hit});
 }
 
@@ -260,9 +259,9 @@ void ContactScheduler::schedule_pair(const ParticleArrays& s,
     if (paper_mode_ && !approaching(si.velocity(r), sj.velocity(r), normal)) return;
     // The roles in the collision by particle number, not by slot: the response is not
     // bitwise symmetric in them, and a sort of the storage changes the slots.
-    if (s.id[j] < s.id[i]) std::swap(i, j);
+    if (s.id(j) < s.id(i)) std::swap(i, j);
     out.push_back(Candidate{
-        r, 1, i, j, std::uint32_t(s.id[i]), std::uint32_t(s.id[j]), version(i), version(j), {}});
+        r, 1, i, j, std::uint32_t(s.id(i)), std::uint32_t(s.id(j)), version(i), version(j), {}});
 }
 
 void ContactScheduler::schedule_particle(Lane& L, ParticleArrays& s, std::uint32_t i) {
@@ -321,7 +320,7 @@ void ContactScheduler::apply_bed(Lane& L, ParticleArrays& s, const Candidate& c,
     Vec2 v_out = rebound_velocity(v_in, c.bed.virtual_rebound_angle, bed_.e, bed_.f);
     const double t = t0_ + c.r * dt_;
     ++L.counters.bed_impacts;
-    if (bed_.model == BedModel::sequence) ++s.patch_count[i];  // next angle of the sequence
+    if (bed_.model == BedModel::sequence) ++s.contact[i].patch_count;  // next angle of the sequence
     Event ev{t, EventKind::bed_impact, std::int32_t(i), -1, c.bed.position.x(), c.bed.position.y()};
     ev.alpha = c.bed.virtual_rebound_angle;
     ev.u_out = v_out.x();
@@ -519,20 +518,23 @@ void ContactScheduler::find_pair_candidates(const ParticleArrays& s) {
 #pragma omp simd
                 for (std::size_t c = 0; c < width; ++c)
                     hi[c] = reach_ahead(place_key[c], xe[place_order[c]], reach_c);
-                // Resting particles sweep no one (and are skipped as partners).
+                // The pick reads two arrays in order; resting particles, which sweep no
+                // one (and are skipped as partners), are left out after it: they are few.
                 std::size_t count = 0;
                 const std::size_t inner = std::min(last, s.size() - 1);
+                const double* __restrict next_key = keys + 1;
                 for (std::size_t k = first; k < inner; ++k) {
                     picked[count] = std::uint32_t(k);
-                    count += (keys[k + 1] <= hi[k - first]) & (resting[order[k]] == 0);
+                    count += next_key[k] <= hi[k - first];
                 }
                 // The last place: its next is an image.
                 for (std::size_t k = inner; k < last; ++k) {
                     picked[count] = std::uint32_t(k);
-                    count += (broad_.next_key(k) <= hi[k - first]) & (resting[order[k]] == 0);
+                    count += broad_.next_key(k) <= hi[k - first];
                 }
                 for (std::size_t c = 0; c < count; ++c)
-                    broad_.sweep_from(picked[c], hi[picked[c] - first], pair);
+                    if (!resting[order[picked[c]]])
+                        broad_.sweep_from(picked[c], hi[picked[c] - first], pair);
                 return overlap;
             }
             broad_.sweep_pairs(
@@ -650,9 +652,7 @@ void ContactScheduler::undo_lanes(ParticleArrays& s) {
         for (const Saved& v : L.saved) {
             s.resting[v.i] = v.resting;
             s.patch_active[v.i] = v.patch_active;
-            s.patch_origin[v.i] = v.patch_origin;
-            s.patch_count[v.i] = v.patch_count;
-            s.draws[v.i] = v.draws;
+            s.contact[v.i] = v.contact;
         }
         for (std::uint32_t i : L.touched) path_of_[i] = -1;
         L.clear();

@@ -123,8 +123,7 @@ class ContactScheduler {
     struct Saved {
         std::uint32_t i;
         std::uint8_t resting, patch_active;
-        double patch_origin;
-        std::uint64_t patch_count, draws;
+        ContactFields contact;
     };
     // The contacts of one stretch of the sorted x order, processed in time order. With
     // several threads the domain is cut into lanes at gaps no contact can cross this step,
@@ -237,7 +236,7 @@ class ContactScheduler {
     void find_pair_candidates(const ParticleArrays& s);
     void finish_step(ParticleArrays& s);
     Stream stream(ParticleArrays& s, std::uint32_t i) {
-        return Stream{seed_, domain_, s.id[i], &s.draws[i]};
+        return Stream{seed_, domain_, s.contact[i].id, &s.contact[i].draws};
     }
 
     const Scene& scene_;

@@ -77,7 +77,7 @@ void Engine::sort_storage() {
     state_.for_each_array([&](auto& a) { permutation_.apply(a, order); });
     stats_.for_each_particle_array([&](auto& a) { permutation_.apply(a, order); });
     for (std::size_t k = 0; k < state_.size(); ++k)
-        state_.slot_of_id[std::size_t(state_.id[k])] = std::uint32_t(k);
+        state_.slot_of_id[std::size_t(state_.id(k))] = std::uint32_t(k);
     scheduler_.storage_sorted();
     steps_since_sort_ = 0;
     ++storage_sorts_;
@@ -102,8 +102,8 @@ void Engine::step(std::uint64_t step_index, bool counting) {
     stats_.on_events(events_, state_, counting);
     if (storage_sorts_ > 0)  // the events named particles by slot: name them by number
         for (Event& ev : events_) {
-            ev.i = std::int32_t(state_.id[std::size_t(ev.i)]);
-            if (ev.j >= 0) ev.j = std::int32_t(state_.id[std::size_t(ev.j)]);
+            ev.i = std::int32_t(state_.id(std::size_t(ev.i)));
+            if (ev.j >= 0) ev.j = std::int32_t(state_.id(std::size_t(ev.j)));
         }
     end_of_step(counting);  // the bed patches left, boundaries, statistics of the state
     times_.statistics += seconds_since(t0);
@@ -177,7 +177,8 @@ std::size_t Engine::apply_boundaries(std::size_t first, std::size_t last) {
     // Periodic x (spec 1.5); returns the count of non-finite states. Almost no particle
     // crosses an end in a step: a vector pass counts the crossings and the non-finite
     // states, and only a chunk with a crossing is walked again to wrap it.
-    double *x = state_.x.data(), *origin = state_.patch_origin.data();
+    double* x = state_.x.data();
+    ContactFields* contact = state_.contact.data();
     const double *y = state_.y.data(), *u = state_.u.data(), *v = state_.v.data();
     std::int64_t* wraps = state_.wraps.data();
     const double length = periodic_.length;
@@ -195,7 +196,7 @@ std::size_t Engine::apply_boundaries(std::size_t first, std::size_t last) {
             if (!(x[i] >= 0.0 && x[i] < length)) {
                 const long long crossed = periodic_.wrap(x[i]);
                 wraps[i] += crossed;
-                origin[i] -= double(crossed) * length;
+                contact[i].patch_origin -= double(crossed) * length;
             }
     return std::size_t(lost);
 }

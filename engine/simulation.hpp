@@ -61,7 +61,7 @@ class Engine {
     // Steps between two sorts of the storage into x order (storage_order.hpp); 0: never.
     // By default kStorageSortInterval for N >= kStorageSortMin with pair collisions (the
     // broad phase's order is what the storage is sorted into), else 0. Particle i of
-    // state() is then the particle numbered state().id[i].
+    // state() is then the particle numbered state().id(i).
     void set_storage_sort_interval(std::uint32_t steps);
     std::uint32_t storage_sort_interval() const { return storage_sort_interval_; }
     std::uint64_t storage_sorts() const { return storage_sorts_; }

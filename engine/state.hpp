@@ -5,19 +5,30 @@
 
 namespace bedload {
 
+// The fields of a particle that a contact reads and the integrator does not, in one record:
+// a contact at a scattered slot then brings in one line for them, not four. At N >= 1e5 the
+// contact loop's time sat on the prefetches of a particle's lines, about fifteen of them.
+struct alignas(32) ContactFields {  // aligned: a record never straddles two lines
+    std::uint64_t id = 0;           // the particle's stream key (its number in the run)
+    std::uint64_t draws = 0;        // position in the particle's random stream
+    // The bed patch under the particle (spec 1.3): grain centres at origin + k * spacing,
+    // and how many patches it has had (the patch's key in the particle's stream).
+    double patch_origin = 0.0;
+    std::uint64_t patch_count = 0;
+};
+static_assert(sizeof(ContactFields) == 32);
+
 struct ParticleArrays {
     // Kinematic state at the start of the step (x is wrapped to [0, L) in periodic runs).
     std::vector<double> x, y, u, v;
     // The integrated state at the end of the step, before contacts.
     std::vector<double> x_end, y_end, u_end, v_end;
-    std::vector<std::uint64_t> id;      // the particle's stream key (its number in the run)
-    std::vector<std::uint64_t> draws;   // position in the particle's random stream
-    std::vector<std::uint8_t> resting;  // stopped on the bed, waiting for a relaunch
-    std::vector<std::int64_t> wraps;    // periodic crossings, for unwrapped hop lengths
-    // The bed patch under the particle (spec 1.3): grain centres at origin + k * spacing.
+    std::vector<ContactFields> contact;  // what a contact reads and the kernel does not
+    std::vector<std::uint8_t> resting;   // stopped on the bed, waiting for a relaunch
+    std::vector<std::int64_t> wraps;     // periodic crossings, for unwrapped hop lengths
+    // Whether the particle is on a bed patch (ContactFields::patch_origin): apart, because
+    // the end-of-step pass clears it for every particle above the contact level.
     std::vector<std::uint8_t> patch_active;
-    std::vector<double> patch_origin;
-    std::vector<std::uint64_t> patch_count;
     // Turbulence: the fluid velocity fluctuation each particle sees.
     std::vector<double> fluct_u, fluct_v;
     std::vector<std::uint64_t> turbulence_draws;  // position in the particle's turbulence stream
@@ -28,40 +39,39 @@ struct ParticleArrays {
     std::vector<std::uint32_t> slot_of_id;
 
     std::size_t size() const { return x.size(); }
+    std::uint64_t id(std::size_t slot) const { return contact[slot].id; }
 
     // Every per-particle array indexed by slot, for f(array): what a sort of the storage
     // moves (storage_order.hpp). slot_of_id is indexed by id and is rebuilt instead.
     template <class F>
     void for_each_array(F&& f) {
-        for (auto* a : {&x, &y, &u, &v, &x_end, &y_end, &u_end, &v_end, &patch_origin, &fluct_u,
-                        &fluct_v, &substep})
+        for (auto* a :
+             {&x, &y, &u, &v, &x_end, &y_end, &u_end, &v_end, &fluct_u, &fluct_v, &substep})
             f(*a);
-        for (auto* a : {&id, &draws, &patch_count, &turbulence_draws}) f(*a);
+        f(turbulence_draws);
         for (auto* a : {&resting, &patch_active}) f(*a);
         f(wraps);
+        f(contact);
     }
 
     // The turbulence and rk45 arrays stay empty in runs without them (memory per particle).
     void resize(std::size_t n, bool turbulence = true, bool adaptive_steps = true) {
-        for (auto* a : {&x, &y, &u, &v, &x_end, &y_end, &u_end, &v_end, &patch_origin})
-            a->assign(n, 0.0);
+        for (auto* a : {&x, &y, &u, &v, &x_end, &y_end, &u_end, &v_end}) a->assign(n, 0.0);
         fluct_u.assign(turbulence ? n : 0, 0.0);
         fluct_v.assign(turbulence ? n : 0, 0.0);
         substep.assign(adaptive_steps ? n : 0, 0.0);
-        id.resize(n);
-        for (std::size_t i = 0; i < n; ++i) id[i] = i;
-        draws.assign(n, 0);
+        contact.assign(n, ContactFields{});
+        for (std::size_t i = 0; i < n; ++i) contact[i].id = i;
         turbulence_draws.assign(turbulence ? n : 0, 0);
         resting.assign(n, 0);
         wraps.assign(n, 0);
         patch_active.assign(n, 0);
-        patch_count.assign(n, 0);
         slot_of_id.resize(n);
         for (std::size_t i = 0; i < n; ++i) slot_of_id[i] = std::uint32_t(i);
     }
 };
 // A new array must join for_each_array, or a sort of the storage would leave it behind.
-static_assert(sizeof(ParticleArrays) == 20 * sizeof(std::vector<double>),
+static_assert(sizeof(ParticleArrays) == 17 * sizeof(std::vector<double>),
               "every per-particle array is listed in ParticleArrays::for_each_array");
 
 }  // namespace bedload

@@ -11,6 +11,7 @@
 // only its slot in the arrays changes. The move is pure data movement, so the result
 // does not depend on the thread count.
 #pragma once
+#include <algorithm>
 #include <cassert>
 #include <cstdint>
 #include <cstring>
@@ -29,15 +30,28 @@ inline constexpr std::uint32_t kStorageSortInterval = 32;
 // Below this the arrays fit in the cache and there is nothing to gain.
 inline constexpr std::size_t kStorageSortMin = kParallelMin;
 
-// Gathers a[order[k]] into slot k, one array at a time, through one reused buffer.
+// Gathers a[order[k]] into slot k, one array at a time: an array of at most 8 bytes an
+// element through one reused buffer, a wider one (the contact records) in place.
 class Permutation {
   public:
-    void reserve(std::size_t n) { buffer_.resize(8 * n); }
+    void reserve(std::size_t n) {
+        buffer_.resize(8 * n);
+        moved_.resize(n / 64 + 1);
+    }
 
     template <class T>
     void apply(std::vector<T>& a, const std::vector<std::uint32_t>& order) {
-        static_assert(std::is_trivially_copyable_v<T> && sizeof(T) <= 8);
+        static_assert(std::is_trivially_copyable_v<T>);
         if (a.empty()) return;  // an array this run does not use (turbulence, rk45)
+        if constexpr (sizeof(T) <= 8)
+            gather(a, order);
+        else
+            follow_cycles(a, order);
+    }
+
+  private:
+    template <class T>
+    void gather(std::vector<T>& a, const std::vector<std::uint32_t>& order) {
         assert(a.size() == order.size() && buffer_.size() >= 8 * a.size());
         unsigned char* buffer = buffer_.data();
         T* data = a.data();
@@ -51,8 +65,36 @@ class Permutation {
         });
     }
 
-  private:
+    // Along each cycle of the permutation, every slot takes the element its order names,
+    // read before it is overwritten: a buffer for 32-byte records would cost 24 bytes per
+    // particle more than the shared one. The order is nearly the storage's, so the cycles
+    // are short and local. One thread.
+    template <class T>
+    void follow_cycles(std::vector<T>& a, const std::vector<std::uint32_t>& order) {
+        const std::size_t n = a.size();
+        assert(order.size() == n && moved_.size() >= n / 64 + 1);
+        std::fill(moved_.begin(), moved_.end(), 0);
+        const auto mark = [&](std::size_t k) { moved_[k / 64] |= std::uint64_t(1) << (k % 64); };
+        const auto marked = [&](std::size_t k) { return (moved_[k / 64] >> (k % 64)) & 1; };
+        for (std::size_t start = 0; start < n; ++start) {
+            if (marked(start)) continue;
+            const T first = a[start];
+            std::size_t k = start;
+            for (;;) {
+                mark(k);
+                const std::size_t from = order[k];
+                if (from == start) {
+                    a[k] = first;
+                    break;
+                }
+                a[k] = a[from];
+                k = from;
+            }
+        }
+    }
+
     std::vector<unsigned char> buffer_;
+    std::vector<std::uint64_t> moved_;  // follow_cycles: the slots already filled
 };
 
 }  // namespace bedload

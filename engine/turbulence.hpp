@@ -30,7 +30,7 @@ inline void update_turbulence(const Scene& sc, ParticleArrays& s, double dt, Str
     const double su = sc.turbulence.intensity_u * sc.flow.u_star;
     const double sv = sc.turbulence.intensity_v * sc.flow.u_star;
     for (std::size_t i = 0; i < s.size(); ++i) {
-        Stream rng{sc.run.seed, turbulence_domain(domain), s.id[i], &s.turbulence_draws[i]};
+        Stream rng{sc.run.seed, turbulence_domain(domain), s.id(i), &s.turbulence_draws[i]};
         double z1, z2;
         standard_normals(rng, z1, z2);
         s.fluct_u[i] = rho * s.fluct_u[i] + su * spread * z1;

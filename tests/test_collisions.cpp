@@ -344,7 +344,7 @@ TEST(Group, CollisionsOffBehavesExactlyAsSingleRunsWithTheSameStreams) {
         one.particles.count = 1;
         Engine e(one, StreamDomain::particle, 1, 0.1);
         load(e, one);
-        e.state().id[0] = std::uint64_t(k);
+        e.state().contact[0].id = std::uint64_t(k);
         for (std::uint64_t step = 0; step < 500; ++step) e.step(step, true);
         EXPECT_EQ(e.state().x[0], g.state().x[std::size_t(k)]);
         EXPECT_EQ(e.state().y[0], g.state().y[std::size_t(k)]);

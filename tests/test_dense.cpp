@@ -82,7 +82,7 @@ TEST(DenseTiming, ParticleAtRestOnTheFlatBedIsHeld) {
         EXPECT_EQ(st.u[0], 0.0);
         EXPECT_EQ(e.contacts().counters().bed_impacts, 0u);
         EXPECT_LE(e.contacts().counters().max_events_in_step, 1u);
-        EXPECT_EQ(st.draws[0], 0u);
+        EXPECT_EQ(st.contact[0].draws, 0u);
     }
 }
 

@@ -75,7 +75,7 @@ TEST(Effects, TurbulenceDrawsFromItsOwnStreamAndLeavesTheBedPhases) {
             for (const Event& ev : e.step_events())
                 if (ev.kind == EventKind::bed_impact) out.impacts.push_back(ev);
         }
-        out.draws = e.state().draws[0];
+        out.draws = e.state().contact[0].draws;
         out.turbulence_draws =
             e.state().turbulence_draws.empty() ? 0 : e.state().turbulence_draws[0];
         return out;

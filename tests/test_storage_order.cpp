@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <numeric>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "engine/rng.hpp"
@@ -32,14 +33,34 @@ std::vector<std::uint32_t> shuffled(std::size_t n, std::uint64_t seed) {
     return p;
 }
 
-// Fills every array with values of its slot, distinct between arrays (array number a).
+// Fills every array with values of its slot, distinct between arrays (array number a) and,
+// in the contact records, between fields.
 void fill(ParticleArrays& s) {
     int a = 0;
     s.for_each_array([&](auto& array) {
         using T = typename std::decay_t<decltype(array)>::value_type;
-        for (std::size_t k = 0; k < array.size(); ++k) array[k] = T((7 * k + 3 * a) % 251);
+        for (std::size_t k = 0; k < array.size(); ++k) {
+            const auto value = [&](int field) { return (7 * k + 3 * a + 5 * field) % 251; };
+            if constexpr (std::is_same_v<T, ContactFields>)
+                array[k] = ContactFields{value(0), value(1), double(value(2)), value(3)};
+            else
+                array[k] = T(value(0));
+        }
         ++a;
     });
+}
+
+// Every element of an array as numbers (a contact record as its four fields).
+template <class T>
+std::vector<std::vector<double>> elements(const std::vector<T>& array) {
+    std::vector<std::vector<double>> out;
+    for (const T& e : array) {
+        if constexpr (std::is_same_v<T, ContactFields>)
+            out.push_back({double(e.id), double(e.draws), e.patch_origin, double(e.patch_count)});
+        else
+            out.push_back({double(e)});
+    }
+    return out;
 }
 
 }  // namespace
@@ -55,10 +76,10 @@ TEST(StorageOrder, EveryArrayMovesWithItsParticle) {
     permutation.reserve(n);
     after.for_each_array([&](auto& array) { permutation.apply(array, order); });
     // Walk both in step: array a of `after` at slot k holds array a of `before` at order[k].
-    std::vector<std::vector<double>> moved, original;
-    after.for_each_array([&](auto& array) { moved.emplace_back(array.begin(), array.end()); });
-    before.for_each_array([&](auto& array) { original.emplace_back(array.begin(), array.end()); });
-    ASSERT_EQ(moved.size(), 19u);  // every array but slot_of_id (static_assert in state.hpp)
+    std::vector<std::vector<std::vector<double>>> moved, original;
+    after.for_each_array([&](auto& array) { moved.push_back(elements(array)); });
+    before.for_each_array([&](auto& array) { original.push_back(elements(array)); });
+    ASSERT_EQ(moved.size(), 16u);  // every array but slot_of_id (static_assert in state.hpp)
     for (std::size_t a = 0; a < moved.size(); ++a) {
         ASSERT_EQ(moved[a].size(), n) << "array " << a;
         for (std::size_t k = 0; k < n; ++k)
@@ -95,8 +116,9 @@ TEST(StorageOrder, TheEngineSortsAShuffledStorageIntoXOrder) {
     ASSERT_EQ(e.storage_sorts(), 1u);
     // Sorted one step ago (by that step's start x): only the step's overtakes remain.
     EXPECT_LT(out_of_order(), 0.01);
-    for (std::size_t k = 0; k < n; ++k) ASSERT_EQ(st.slot_of_id[std::size_t(st.id[k])], k);
-    std::vector<std::uint64_t> ids(st.id.begin(), st.id.end());
+    for (std::size_t k = 0; k < n; ++k) ASSERT_EQ(st.slot_of_id[std::size_t(st.id(k))], k);
+    std::vector<std::uint64_t> ids;
+    for (const ContactFields& f : st.contact) ids.push_back(f.id);
     std::sort(ids.begin(), ids.end());
     for (std::size_t k = 0; k < n; ++k) ASSERT_EQ(ids[k], k);  // a permutation of the numbers
 }
@@ -127,7 +149,7 @@ TEST(StorageOrder, RunFileFramesNameParticlesByNumberWhateverTheirSlots) {
     st.resize(n);
     const std::vector<std::uint32_t> number = shuffled(n, 3);  // slot k holds number[k]
     for (std::size_t k = 0; k < n; ++k) {
-        st.id[k] = number[k];
+        st.contact[k].id = number[k];
         st.slot_of_id[number[k]] = std::uint32_t(k);
         st.x[k] = 0.01 * double(number[k]);
         st.y[k] = 0.004 + 1e-5 * double(number[k]);

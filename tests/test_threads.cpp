@@ -101,7 +101,7 @@ Result run(const Case& c, int threads, bool force_fallback = false,
     }
     const auto by_number = [&](const std::vector<double>& a) {
         std::vector<double> out(a.size());
-        for (std::size_t k = 0; k < a.size(); ++k) out[std::size_t(st.id[k])] = a[k];
+        for (std::size_t k = 0; k < a.size(); ++k) out[std::size_t(st.id(k))] = a[k];
         return out;
     };
     return {by_number(st.x),           by_number(st.y),
