@@ -67,15 +67,16 @@ Engine::Engine(const Scene& scene, StreamDomain domain, std::size_t n, double le
 void Engine::set_storage_sort_interval(std::uint32_t steps) {
     // The broad phase's order exists only with pair collisions.
     storage_sort_interval_ = scene_.effects.particle_collisions ? steps : 0;
-    if (storage_sort_interval_ > 0) permutation_.reserve(state_.size());
 }
 
 void Engine::sort_storage() {
     const BroadPhase& broad = scheduler_.broad_phase();
     if (broad.size() != state_.size()) return;  // no step yet: sorted after the first
     const std::vector<std::uint32_t>& order = broad.order();
-    state_.for_each_array([&](auto& a) { permutation_.apply(a, order); });
-    stats_.for_each_particle_array([&](auto& a) { permutation_.apply(a, order); });
+    // The end arrays are the buffer: the next integrator pass writes them whole.
+    const SortScratch scratch = state_.end_arrays();
+    state_.for_each_carried_array([&](auto& a) { Permutation::apply(a, order, scratch); });
+    stats_.for_each_particle_array([&](auto& a) { Permutation::apply(a, order, scratch); });
     for (std::size_t k = 0; k < state_.size(); ++k)
         state_.slot_of_id[std::size_t(state_.id(k))] = std::uint32_t(k);
     scheduler_.storage_sorted();

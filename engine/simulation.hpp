@@ -89,7 +89,6 @@ class Engine {
     StreamDomain domain_;
     double dt_;
     std::uint64_t nan_count_ = 0;
-    Permutation permutation_;
     struct alignas(64) ThreadSeconds {  // a thread's time in integrate()'s two stages
         double integrator = 0, bed = 0;
     };

@@ -1,5 +1,6 @@
 // Per-particle state as a structure of arrays: one contiguous array per quantity.
 #pragma once
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -21,7 +22,9 @@ static_assert(sizeof(ContactFields) == 32);
 struct ParticleArrays {
     // Kinematic state at the start of the step (x is wrapped to [0, L) in periodic runs).
     std::vector<double> x, y, u, v;
-    // The integrated state at the end of the step, before contacts.
+    // The integrated state at the end of the step, before contacts. Every step's integrator
+    // writes all of it before anything reads it: between steps it holds nothing (the
+    // storage sort uses it as scratch).
     std::vector<double> x_end, y_end, u_end, v_end;
     std::vector<ContactFields> contact;  // what a contact reads and the kernel does not
     std::vector<std::uint8_t> resting;   // stopped on the bed, waiting for a relaunch
@@ -41,18 +44,18 @@ struct ParticleArrays {
     std::size_t size() const { return x.size(); }
     std::uint64_t id(std::size_t slot) const { return contact[slot].id; }
 
-    // Every per-particle array indexed by slot, for f(array): what a sort of the storage
-    // moves (storage_order.hpp). slot_of_id is indexed by id and is rebuilt instead.
+    // Every per-particle array indexed by slot that carries over from one step to the next,
+    // for f(array): what a sort of the storage moves (storage_order.hpp). The end arrays
+    // (end_arrays) carry nothing; slot_of_id is indexed by id and is rebuilt instead.
     template <class F>
-    void for_each_array(F&& f) {
-        for (auto* a :
-             {&x, &y, &u, &v, &x_end, &y_end, &u_end, &v_end, &fluct_u, &fluct_v, &substep})
-            f(*a);
+    void for_each_carried_array(F&& f) {
+        for (auto* a : {&x, &y, &u, &v, &fluct_u, &fluct_v, &substep}) f(*a);
         f(turbulence_draws);
         for (auto* a : {&resting, &patch_active}) f(*a);
         f(wraps);
         f(contact);
     }
+    std::array<std::vector<double>*, 4> end_arrays() { return {&x_end, &y_end, &u_end, &v_end}; }
 
     // The turbulence and rk45 arrays stay empty in runs without them (memory per particle).
     void resize(std::size_t n, bool turbulence = true, bool adaptive_steps = true) {
@@ -70,8 +73,9 @@ struct ParticleArrays {
         for (std::size_t i = 0; i < n; ++i) slot_of_id[i] = std::uint32_t(i);
     }
 };
-// A new array must join for_each_array, or a sort of the storage would leave it behind.
+// A new array must join for_each_carried_array, or a sort of the storage would leave it
+// behind: 12 carried, 4 end arrays, slot_of_id.
 static_assert(sizeof(ParticleArrays) == 17 * sizeof(std::vector<double>),
-              "every per-particle array is listed in ParticleArrays::for_each_array");
+              "every per-particle array is listed in ParticleArrays::for_each_carried_array");
 
 }  // namespace bedload

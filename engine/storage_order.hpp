@@ -5,13 +5,14 @@
 // N = 1e6 a start whose index order is unrelated to x ran at 0.64 of a sorted one
 // (Step/full_physics_shuffled against Step/full_physics, before this sort existed).
 //
-// Every kStorageSortInterval steps the engine moves every per-particle array into the
-// broad phase's order (Engine::sort_storage). A particle keeps its number
-// (ParticleArrays::id: its random streams, the events and the run file name it by that);
-// only its slot in the arrays changes. The move is pure data movement, so the result
-// does not depend on the thread count.
+// Every kStorageSortInterval steps the engine moves every per-particle array that carries
+// over between steps into the broad phase's order (Engine::sort_storage), through the end
+// arrays, which carry nothing. A particle keeps its number (ParticleArrays::id: its random
+// streams, the events and the run file name it by that); only its slot in the arrays
+// changes. The move is pure data movement, so the result does not depend on the thread
+// count.
 #pragma once
-#include <algorithm>
+#include <array>
 #include <cassert>
 #include <cstdint>
 #include <cstring>
@@ -30,71 +31,48 @@ inline constexpr std::uint32_t kStorageSortInterval = 32;
 // Below this the arrays fit in the cache and there is nothing to gain.
 inline constexpr std::size_t kStorageSortMin = kParallelMin;
 
-// Gathers a[order[k]] into slot k, one array at a time: an array of at most 8 bytes an
-// element through one reused buffer, a wider one (the contact records) in place.
+// Four arrays of n doubles whose contents are not needed: the sort's buffer. The engine
+// lends it the end-of-step arrays, which every step's integrator writes before anything
+// reads them (ParticleArrays::end_arrays).
+using SortScratch = std::array<std::vector<double>*, 4>;
+
+// Gathers a[order[k]] into slot k, one array at a time, through the scratch: an element of
+// up to 8 bytes into the first scratch array, a wider one (the contact records) as 8-byte
+// words, one scratch array each. In parallel, and pure data movement.
 class Permutation {
   public:
-    void reserve(std::size_t n) {
-        buffer_.resize(8 * n);
-        moved_.resize(n / 64 + 1);
-    }
-
     template <class T>
-    void apply(std::vector<T>& a, const std::vector<std::uint32_t>& order) {
+    static void apply(std::vector<T>& a, const std::vector<std::uint32_t>& order,
+                      const SortScratch& scratch) {
         static_assert(std::is_trivially_copyable_v<T>);
+        static_assert(sizeof(T) <= 8 || (sizeof(T) % 8 == 0 && sizeof(T) <= 32));
         if (a.empty()) return;  // an array this run does not use (turbulence, rk45)
-        if constexpr (sizeof(T) <= 8)
-            gather(a, order);
-        else
-            follow_cycles(a, order);
-    }
-
-  private:
-    template <class T>
-    void gather(std::vector<T>& a, const std::vector<std::uint32_t>& order) {
-        assert(a.size() == order.size() && buffer_.size() >= 8 * a.size());
-        unsigned char* buffer = buffer_.data();
-        T* data = a.data();
+        constexpr std::size_t words = sizeof(T) <= 8 ? 1 : sizeof(T) / 8;
+        constexpr std::size_t width = sizeof(T) <= 8 ? sizeof(T) : 8;  // bytes of a word
+        std::array<unsigned char*, 4> buffer{};
+        for (std::size_t w = 0; w < words; ++w) {
+            assert(scratch[w]->size() >= a.size() && order.size() == a.size());
+            buffer[w] = reinterpret_cast<unsigned char*>(scratch[w]->data());
+        }
+        auto* data = reinterpret_cast<unsigned char*>(a.data());
         const std::uint32_t* from = order.data();
         for_chunks(a.size(), [&](std::size_t first, std::size_t last) {
             for (std::size_t k = first; k < last; ++k)
-                std::memcpy(buffer + k * sizeof(T), data + from[k], sizeof(T));
+                for (std::size_t w = 0; w < words; ++w)
+                    std::memcpy(buffer[w] + k * width, data + from[k] * sizeof(T) + w * width,
+                                width);
         });
         for_chunks(a.size(), [&](std::size_t first, std::size_t last) {
-            std::memcpy(data + first, buffer + first * sizeof(T), (last - first) * sizeof(T));
+            if constexpr (words == 1) {
+                std::memcpy(data + first * sizeof(T), buffer[0] + first * sizeof(T),
+                            (last - first) * sizeof(T));
+            } else {
+                for (std::size_t k = first; k < last; ++k)
+                    for (std::size_t w = 0; w < words; ++w)
+                        std::memcpy(data + k * sizeof(T) + w * width, buffer[w] + k * width, width);
+            }
         });
     }
-
-    // Along each cycle of the permutation, every slot takes the element its order names,
-    // read before it is overwritten: a buffer for 32-byte records would cost 24 bytes per
-    // particle more than the shared one. The order is nearly the storage's, so the cycles
-    // are short and local. One thread.
-    template <class T>
-    void follow_cycles(std::vector<T>& a, const std::vector<std::uint32_t>& order) {
-        const std::size_t n = a.size();
-        assert(order.size() == n && moved_.size() >= n / 64 + 1);
-        std::fill(moved_.begin(), moved_.end(), 0);
-        const auto mark = [&](std::size_t k) { moved_[k / 64] |= std::uint64_t(1) << (k % 64); };
-        const auto marked = [&](std::size_t k) { return (moved_[k / 64] >> (k % 64)) & 1; };
-        for (std::size_t start = 0; start < n; ++start) {
-            if (marked(start)) continue;
-            const T first = a[start];
-            std::size_t k = start;
-            for (;;) {
-                mark(k);
-                const std::size_t from = order[k];
-                if (from == start) {
-                    a[k] = first;
-                    break;
-                }
-                a[k] = a[from];
-                k = from;
-            }
-        }
-    }
-
-    std::vector<unsigned char> buffer_;
-    std::vector<std::uint64_t> moved_;  // follow_cycles: the slots already filled
 };
 
 }  // namespace bedload

@@ -37,7 +37,7 @@ std::vector<std::uint32_t> shuffled(std::size_t n, std::uint64_t seed) {
 // in the contact records, between fields.
 void fill(ParticleArrays& s) {
     int a = 0;
-    s.for_each_array([&](auto& array) {
+    s.for_each_carried_array([&](auto& array) {
         using T = typename std::decay_t<decltype(array)>::value_type;
         for (std::size_t k = 0; k < array.size(); ++k) {
             const auto value = [&](int field) { return (7 * k + 3 * a + 5 * field) % 251; };
@@ -72,14 +72,15 @@ TEST(StorageOrder, EveryArrayMovesWithItsParticle) {
     fill(before);
     ParticleArrays after = before;
     const std::vector<std::uint32_t> order = shuffled(n, 11);
-    Permutation permutation;
-    permutation.reserve(n);
-    after.for_each_array([&](auto& array) { permutation.apply(array, order); });
+    // The end arrays are the buffer, as in the engine (their contents are not carried).
+    const SortScratch scratch = after.end_arrays();
+    after.for_each_carried_array([&](auto& array) { Permutation::apply(array, order, scratch); });
     // Walk both in step: array a of `after` at slot k holds array a of `before` at order[k].
     std::vector<std::vector<std::vector<double>>> moved, original;
-    after.for_each_array([&](auto& array) { moved.push_back(elements(array)); });
-    before.for_each_array([&](auto& array) { original.push_back(elements(array)); });
-    ASSERT_EQ(moved.size(), 16u);  // every array but slot_of_id (static_assert in state.hpp)
+    after.for_each_carried_array([&](auto& array) { moved.push_back(elements(array)); });
+    before.for_each_carried_array([&](auto& array) { original.push_back(elements(array)); });
+    // Every array but the four end arrays and slot_of_id (static_assert in state.hpp).
+    ASSERT_EQ(moved.size(), 12u);
     for (std::size_t a = 0; a < moved.size(); ++a) {
         ASSERT_EQ(moved[a].size(), n) << "array " << a;
         for (std::size_t k = 0; k < n; ++k)
