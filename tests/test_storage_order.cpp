@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
 #include <numeric>
 #include <string>
 #include <type_traits>
@@ -122,6 +123,52 @@ TEST(StorageOrder, TheEngineSortsAShuffledStorageIntoXOrder) {
     for (const ContactFields& f : st.contact) ids.push_back(f.id);
     std::sort(ids.begin(), ids.end());
     for (std::size_t k = 0; k < n; ++k) ASSERT_EQ(ids[k], k);  // a permutation of the numbers
+}
+
+TEST(StorageOrder, TheEndArraysCarryNothingBetweenSteps) {
+    // The sort uses them as its buffer: a run whose end arrays are poisoned after every
+    // step (NaN) must give the bits of one left alone, through two sorts, in each timing.
+    for (const CollisionTiming timing :
+         {CollisionTiming::paper, CollisionTiming::ordered, CollisionTiming::dense}) {
+        const std::size_t n = 20000;
+        Scene s;
+        s.mode = Mode::group;
+        s.flow.tau_star = 0.16;
+        s.effects.particle_collisions = s.effects.periodic_x = true;
+        s.numerics.collision_timing = timing;
+        s.domain.length = double(n) / kTable1Density;
+        s.particles.count = int(n);
+        Engine plain(s, StreamDomain::particle, n, *s.domain.length);
+        Engine poisoned(s, StreamDomain::particle, n, *s.domain.length);
+        for (Engine* e : {&plain, &poisoned}) {
+            auto& st = e->state();
+            for (std::size_t i = 0; i < n; ++i) {
+                const auto r = [&](std::uint64_t j) {
+                    return random_at(7, StreamDomain::placement, i, j);
+                };
+                st.x[i] = *s.domain.length * (double(i) + 0.5) / double(n);
+                st.y[i] = 0.004 * (0.6 + 5.4 * r(0));
+                st.u[i] = 0.5 + 0.6 * r(1);
+                st.v[i] = -0.3 + 0.6 * r(2);
+            }
+        }
+        const double nan = std::numeric_limits<double>::quiet_NaN();
+        for (std::uint64_t k = 0; k < 2 * kStorageSortInterval + 1; ++k) {
+            plain.step(k, true);
+            poisoned.step(k, true);
+            for (std::vector<double>* a : poisoned.state().end_arrays())
+                std::fill(a->begin(), a->end(), nan);
+        }
+        ASSERT_EQ(poisoned.storage_sorts(), 2u);
+        const ParticleArrays &a = plain.state(), &b = poisoned.state();
+        for (std::size_t i = 0; i < n; ++i) {
+            ASSERT_EQ(a.id(i), b.id(i)) << to_string(timing);
+            ASSERT_EQ(a.x[i], b.x[i]) << to_string(timing) << ", slot " << i;
+            ASSERT_EQ(a.y[i], b.y[i]) << to_string(timing) << ", slot " << i;
+            ASSERT_EQ(a.u[i], b.u[i]) << to_string(timing) << ", slot " << i;
+            ASSERT_EQ(a.v[i], b.v[i]) << to_string(timing) << ", slot " << i;
+        }
+    }
 }
 
 TEST(StorageOrder, SmallSystemsAndRunsWithoutCollisionsAreNeverSorted) {
