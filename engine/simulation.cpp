@@ -75,8 +75,8 @@ void Engine::sort_storage() {
     const std::vector<std::uint32_t>& order = broad.order();
     // The end arrays are the buffer: the next integrator pass writes them whole.
     const SortScratch scratch = state_.end_arrays();
-    state_.for_each_carried_array([&](auto& a) { Permutation::apply(a, order, scratch); });
-    stats_.for_each_particle_array([&](auto& a) { Permutation::apply(a, order, scratch); });
+    state_.for_each_carried_array([&](auto& a) { permute(a, order, scratch); });
+    stats_.for_each_particle_array([&](auto& a) { permute(a, order, scratch); });
     for (std::size_t k = 0; k < state_.size(); ++k)
         state_.slot_of_id[std::size_t(state_.id(k))] = std::uint32_t(k);
     scheduler_.storage_sorted();

@@ -36,43 +36,39 @@ inline constexpr std::size_t kStorageSortMin = kParallelMin;
 // reads them (ParticleArrays::end_arrays).
 using SortScratch = std::array<std::vector<double>*, 4>;
 
-// Gathers a[order[k]] into slot k, one array at a time, through the scratch: an element of
-// up to 8 bytes into the first scratch array, a wider one (the contact records) as 8-byte
-// words, one scratch array each. In parallel, and pure data movement.
-class Permutation {
-  public:
-    template <class T>
-    static void apply(std::vector<T>& a, const std::vector<std::uint32_t>& order,
-                      const SortScratch& scratch) {
-        static_assert(std::is_trivially_copyable_v<T>);
-        static_assert(sizeof(T) <= 8 || (sizeof(T) % 8 == 0 && sizeof(T) <= 32));
-        if (a.empty()) return;  // an array this run does not use (turbulence, rk45)
-        constexpr std::size_t words = sizeof(T) <= 8 ? 1 : sizeof(T) / 8;
-        constexpr std::size_t width = sizeof(T) <= 8 ? sizeof(T) : 8;  // bytes of a word
-        std::array<unsigned char*, 4> buffer{};
-        for (std::size_t w = 0; w < words; ++w) {
-            assert(scratch[w]->size() >= a.size() && order.size() == a.size());
-            buffer[w] = reinterpret_cast<unsigned char*>(scratch[w]->data());
-        }
-        auto* data = reinterpret_cast<unsigned char*>(a.data());
-        const std::uint32_t* from = order.data();
-        for_chunks(a.size(), [&](std::size_t first, std::size_t last) {
+// Gathers a[order[k]] into slot k through the scratch: an element of up to 8 bytes into
+// the first scratch array, a wider one (the contact records) as 8-byte words, one scratch
+// array each. In parallel, and pure data movement.
+template <class T>
+void permute(std::vector<T>& a, const std::vector<std::uint32_t>& order,
+             const SortScratch& scratch) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    static_assert(sizeof(T) <= 8 || (sizeof(T) % 8 == 0 && sizeof(T) <= 32));
+    if (a.empty()) return;  // an array this run does not use (turbulence, rk45)
+    constexpr std::size_t words = sizeof(T) <= 8 ? 1 : sizeof(T) / 8;
+    constexpr std::size_t width = sizeof(T) <= 8 ? sizeof(T) : 8;  // bytes of a word
+    std::array<unsigned char*, 4> buffer{};
+    for (std::size_t w = 0; w < words; ++w) {
+        assert(scratch[w]->size() >= a.size() && order.size() == a.size());
+        buffer[w] = reinterpret_cast<unsigned char*>(scratch[w]->data());
+    }
+    auto* data = reinterpret_cast<unsigned char*>(a.data());
+    const std::uint32_t* from = order.data();
+    for_chunks(a.size(), [&](std::size_t first, std::size_t last) {
+        for (std::size_t k = first; k < last; ++k)
+            for (std::size_t w = 0; w < words; ++w)
+                std::memcpy(buffer[w] + k * width, data + from[k] * sizeof(T) + w * width, width);
+    });
+    for_chunks(a.size(), [&](std::size_t first, std::size_t last) {
+        if constexpr (words == 1) {
+            std::memcpy(data + first * sizeof(T), buffer[0] + first * sizeof(T),
+                        (last - first) * sizeof(T));
+        } else {
             for (std::size_t k = first; k < last; ++k)
                 for (std::size_t w = 0; w < words; ++w)
-                    std::memcpy(buffer[w] + k * width, data + from[k] * sizeof(T) + w * width,
-                                width);
-        });
-        for_chunks(a.size(), [&](std::size_t first, std::size_t last) {
-            if constexpr (words == 1) {
-                std::memcpy(data + first * sizeof(T), buffer[0] + first * sizeof(T),
-                            (last - first) * sizeof(T));
-            } else {
-                for (std::size_t k = first; k < last; ++k)
-                    for (std::size_t w = 0; w < words; ++w)
-                        std::memcpy(data + k * sizeof(T) + w * width, buffer[w] + k * width, width);
-            }
-        });
-    }
-};
+                    std::memcpy(data + k * sizeof(T) + w * width, buffer[w] + k * width, width);
+        }
+    });
+}
 
 }  // namespace bedload

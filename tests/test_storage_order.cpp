@@ -75,7 +75,7 @@ TEST(StorageOrder, EveryArrayMovesWithItsParticle) {
     const std::vector<std::uint32_t> order = shuffled(n, 11);
     // The end arrays are the buffer, as in the engine (their contents are not carried).
     const SortScratch scratch = after.end_arrays();
-    after.for_each_carried_array([&](auto& array) { Permutation::apply(array, order, scratch); });
+    after.for_each_carried_array([&](auto& array) { permute(array, order, scratch); });
     // Walk both in step: array a of `after` at slot k holds array a of `before` at order[k].
     std::vector<std::vector<std::vector<double>>> moved, original;
     after.for_each_carried_array([&](auto& array) { moved.push_back(elements(array)); });
