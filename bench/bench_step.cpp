@@ -21,6 +21,7 @@
 //                             two, taking turns: the ratios with the machine's drift removed
 //  Ratios/scaling_1e6_to_1e4  full_physics at 1e4 and at 1e6 in alternating blocks, one
 //                             thread: the cost per particle-step at 1e6 over that at 1e4
+//  Ratios/scaling_1e6_to_1e4_dense        the same for the dense flow
 //  Ratios/storage_sort/N      from a shuffled start, an engine that sorts its storage into
 //                             x order and one that never does, in alternating blocks
 //  Memory/full_physics/N      resident bytes per particle of an engine (trajectories aside)
@@ -477,10 +478,9 @@ void InterleavedRatios(benchmark::State& state) {
 
 // The O(N) target as one measurement: an engine at N = 1e4 and one at 1e6, both spun up,
 // step in alternating blocks of about the same wall time (500 and 5 steps), one thread.
-void InterleavedScaling(benchmark::State& state) {
+void InterleavedScaling(benchmark::State& state, const Variant& v) {
     spun_cache().reset();  // two engines of their own; no third one alive
     const Threads one(1);
-    const Variant v{"full_physics"};
     const std::unique_ptr<Spun> systems[2] = {fresh(v, 10000), fresh(v, 1000000)};
     const int block[2] = {500, 5};
     double seconds[2] = {0, 0}, particle_steps[2] = {0, 0};
@@ -784,8 +784,15 @@ void register_all() {
             ->Arg(n)
             ->Iterations(iterations)
             ->UseRealTime();
-    benchmark::RegisterBenchmark("Ratios/scaling_1e6_to_1e4", InterleavedScaling)
+    benchmark::RegisterBenchmark("Ratios/scaling_1e6_to_1e4",
+                                 [full](benchmark::State& st) { InterleavedScaling(st, full); })
         ->Iterations(6)
+        ->UseRealTime();
+    // The same for the dense flow, whose collisions are ten times as many a particle: what
+    // grows faster than N there shows here first (no target: the is for table 1).
+    benchmark::RegisterBenchmark("Ratios/scaling_1e6_to_1e4_dense",
+                                 [dense](benchmark::State& st) { InterleavedScaling(st, dense); })
+        ->Iterations(4)
         ->UseRealTime();
     for (const auto& [n, iterations] : {std::pair{100000, 10}, {1000000, 2}})
         benchmark::RegisterBenchmark("Ratios/storage_sort", InterleavedStorageSort)

@@ -69,7 +69,7 @@ void ContactScheduler::Lane::reserve(std::size_t records, std::size_t contacts) 
     sorted.reserve(2 * contacts);
     bucket_start.reserve(2 * contacts + 1);
     heap.reserve(2 * contacts);
-    paper_done.reserve(contacts);
+    paper_done.reserve(contacts / 4);  // collisions are a fraction of the contacts
     found.reserve(64);
     events.reserve(2 * contacts);
     event_keys.reserve(2 * contacts);
@@ -237,9 +237,9 @@ void ContactScheduler::schedule_bed(ParticleArrays& s, std::uint32_t i,
     out.push_back(Candidate{hit.r, 0, i, i, number, number, v, v, hit});
 }
 
-void ContactScheduler::schedule_pair(const ParticleArrays& s,
-                                     const std::vector<std::uint64_t>& paper_done, std::uint32_t i,
-                                     std::uint32_t j, std::vector<Candidate>& out) const {
+void ContactScheduler::schedule_pair(const ParticleArrays& s, const PairSet& paper_done,
+                                     std::uint32_t i, std::uint32_t j,
+                                     std::vector<Candidate>& out) const {
     const Vec2 shift(periodic_.image_shift(s.x[i], s.x[j]), 0.0);
     if (paper_mode_) {
         // Eq. 5 at the end of the step, and at most one collision per pair per step. Most
@@ -247,7 +247,7 @@ void ContactScheduler::schedule_pair(const ParticleArrays& s,
         if ((end_position(s, i) - end_position(s, j) - shift).squaredNorm() >=
             physics_.d * physics_.d)
             return;
-        if (std::binary_search(paper_done.begin(), paper_done.end(), pair_key(i, j))) return;
+        if (paper_done.contains(pair_key(i, j))) return;
     }
     const Segment si = path(s, i);
     const Segment sj = path(s, j);
@@ -388,8 +388,7 @@ void ContactScheduler::apply_pair(Lane& L, ParticleArrays& s, const Candidate& c
             std::max(L.counters.max_relative_energy_gain, ev.energy_change / ke_before);
     }
     if (paper_mode_) {
-        const auto pair = pair_key(i, j);
-        L.paper_done.insert(std::lower_bound(L.paper_done.begin(), L.paper_done.end(), pair), pair);
+        L.paper_done.insert(pair_key(i, j));
     }
     replace_path(L, s, i, restart(s, i, c.r, pi, out.v1));
     replace_path(L, s, j, restart(s, j, c.r, pj, out.v2));
@@ -450,7 +449,7 @@ void ContactScheduler::find_pair_candidates(const ParticleArrays& s) {
     const std::uint32_t* order = broad_.order().data();
     const double* keys = broad_.keys().data();
     constexpr double inf = std::numeric_limits<double>::infinity();
-    const std::vector<std::uint64_t> no_pairs_done;  // no collision yet this step
+    const PairSet no_pairs_done;  // no collision yet this step
     // The residual overlap left by the previous step (a check, spec 3) is measured on
     // the same sweep, at the start positions.
     counters_.max_overlap =

@@ -16,6 +16,7 @@
 #include "engine/collisions.hpp"
 #include "engine/events.hpp"
 #include "engine/integrator.hpp"
+#include "engine/pair_set.hpp"
 #include "engine/physics.hpp"
 #include "engine/state.hpp"
 
@@ -143,8 +144,8 @@ class ContactScheduler {
         std::vector<HeapKey> sorted;            // sort_initial's scratch
         std::vector<std::size_t> bucket_start;  // sort_initial's scratch
         std::size_t initial_next = 0;
-        std::vector<std::uint64_t> paper_done;  // sorted pair keys collided this step
-        std::vector<Candidate> found;           // scratch of schedule_particle
+        PairSet paper_done;            // the pairs collided this step (paper timing)
+        std::vector<Candidate> found;  // scratch of schedule_particle
         std::vector<Event> events;
         std::vector<HeapKey> event_keys;  // the candidate each event came from
         std::vector<Saved> saved;
@@ -201,8 +202,8 @@ class ContactScheduler {
 
     void schedule_particle(Lane& L, ParticleArrays& s, std::uint32_t i);
     void schedule_bed(ParticleArrays& s, std::uint32_t i, std::vector<Candidate>& out);
-    void schedule_pair(const ParticleArrays& s, const std::vector<std::uint64_t>& paper_done,
-                       std::uint32_t i, std::uint32_t j, std::vector<Candidate>& out) const;
+    void schedule_pair(const ParticleArrays& s, const PairSet& paper_done, std::uint32_t i,
+                       std::uint32_t j, std::vector<Candidate>& out) const;
     void push(Lane& L, const Candidate& c);
     // The path after a contact at fraction r: straight, or integrated in dense timing.
     Segment restart(const ParticleArrays& s, std::uint32_t i, double r, const Vec2& p,

@@ -171,6 +171,11 @@ std::vector<BenchTarget> bench_targets(const Bench& b) {
         "interleaved",
         "Ratios/scaling_1e6_to_1e4", -1, "cost_ratio", "small_per_s", "large_per_s", "≤ 1.3",
         std::nullopt, 1.3);
+    t.counter(
+        "Cost per particle-step at N = 10<sup>6</sup> against N = 10<sup>4</sup>, the dense flow "
+        "(ten times table 1's collisions a particle), the two interleaved",
+        "Ratios/scaling_1e6_to_1e4_dense", -1, "cost_ratio", "small_per_s", "large_per_s",
+        "none (table 1's is the target)", std::nullopt);
     for (long long n : {kN5, kN6})
         t.ratio(fmt::format("Two OpenMP threads against one, N = {} (throughput)", pow10(n)),
                 b.find(threads, n, 2), b.find(threads, n, 1), threads, n, threads, n, true, "≥ 1.7",
