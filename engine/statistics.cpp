@@ -55,12 +55,8 @@ Statistics::Statistics(const Scene& scene, double mass, std::size_t n, double do
       bins_(std::size_t(std::ceil(scene.stats.max_height_d / scene.stats.bin_width_d - 1e-9))) {
     block_.reset(bins_);
     total_.reset(bins_);
-    hop_t0_.assign(n, 0.0);
-    hop_x0_.assign(n, 0.0);
+    hop_.assign(n, HopRecord{});
     hop_peak_.assign(n, 0.0);
-    hop_open_.assign(n, 0);
-    sequence_open_.assign(n, 0);
-    sequence_hops_.assign(n, 0);
     // Up to the cap at once, so that a step never grows them (address space only until
     // used).
     hops_.reserve(kMaxStoredHops);
@@ -89,12 +85,9 @@ void Statistics::on_events(const std::vector<Event>& events, const ParticleArray
     constexpr std::size_t kAhead = 8;
     const auto request = [&](std::size_t i) {
         prefetch(&s.wraps[i]);
-        prefetch(&hop_open_[i]);
-        prefetch(&hop_t0_[i]);
-        prefetch(&hop_x0_[i]);
+        prefetch(&hop_[i]);
+        prefetch(&hop_[i].open);  // a record that straddles two lines
         prefetch(&hop_peak_[i]);
-        prefetch(&sequence_open_[i]);
-        prefetch(&sequence_hops_[i]);
     };
     for (std::size_t e = 0; e < std::min(kAhead, events.size()); ++e) request(events[e].i);
     for (std::size_t e = 0; e < events.size(); ++e) {
@@ -102,19 +95,20 @@ void Statistics::on_events(const std::vector<Event>& events, const ParticleArray
         const Event& ev = events[e];
         const auto i = std::size_t(ev.i);
         const double x_unwrapped = ev.x + length_ * double(s.wraps[i]);
+        HopRecord& h = hop_[i];
         switch (ev.kind) {
             case EventKind::relaunch:
-                sequence_open_[i] = 1;
-                sequence_hops_[i] = 0;
-                hop_open_[i] = 1;
-                hop_t0_[i] = ev.t;
-                hop_x0_[i] = x_unwrapped;
+                h.sequence_open = 1;
+                h.sequence_hops = 0;
+                h.open = 1;
+                h.t0 = ev.t;
+                h.x0 = x_unwrapped;
                 hop_peak_[i] = ev.y;
                 break;
             case EventKind::bed_impact:
-                if (hop_open_[i]) {
+                if (h.open) {
                     const Hop hop{(std::max(hop_peak_[i], ev.y) - 0.5 * d_) / d_,
-                                  (x_unwrapped - hop_x0_[i]) / d_, ev.t - hop_t0_[i]};
+                                  (x_unwrapped - h.x0) / d_, ev.t - h.t0};
                     if (counting_) {
                         ++block_.hops;
                         block_.hop_height += hop.height_d;
@@ -122,24 +116,24 @@ void Statistics::on_events(const std::vector<Event>& events, const ParticleArray
                         block_.hop_duration += hop.duration_s;
                         if (hops_.size() < kMaxStoredHops) hops_.push_back(hop);
                     }
-                    ++sequence_hops_[i];
+                    ++h.sequence_hops;
                 }
                 if (counting_) ++block_.bed_impacts;
-                hop_open_[i] = 1;
-                hop_t0_[i] = ev.t;
-                hop_x0_[i] = x_unwrapped;
+                h.open = 1;
+                h.t0 = ev.t;
+                h.x0 = x_unwrapped;
                 hop_peak_[i] = ev.y;
                 break;
             case EventKind::stop:
-                if (sequence_open_[i] && counting_) {
+                if (h.sequence_open && counting_) {
                     ++block_.sequences;
-                    block_.sequence_hops += sequence_hops_[i];
+                    block_.sequence_hops += h.sequence_hops;
                     if (sequence_lengths_.size() < kMaxStoredHops)
-                        sequence_lengths_.push_back(double(sequence_hops_[i]));
+                        sequence_lengths_.push_back(double(h.sequence_hops));
                 }
                 if (counting_) ++block_.stops;
-                sequence_open_[i] = 0;
-                hop_open_[i] = 0;
+                h.sequence_open = 0;
+                h.open = 0;
                 break;
             case EventKind::particle_collision: {
                 if (!counting_) break;

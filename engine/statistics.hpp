@@ -82,9 +82,8 @@ class Statistics {
     // the storage moves with the particles (storage_order.hpp).
     template <class F>
     void for_each_particle_array(F&& f) {
-        for (auto* a : {&hop_t0_, &hop_x0_, &hop_peak_}) f(*a);
-        for (auto* a : {&hop_open_, &sequence_open_}) f(*a);
-        f(sequence_hops_);
+        f(hop_);
+        f(hop_peak_);
     }
 
   private:
@@ -100,10 +99,17 @@ class Statistics {
     bool have_previous_ = false;
     double last_change_ = 0;
 
-    // Per-particle hop tracking.
-    std::vector<double> hop_t0_, hop_x0_, hop_peak_;
-    std::vector<std::uint8_t> hop_open_, sequence_open_;
-    std::vector<std::uint32_t> sequence_hops_;
+    // Per-particle hop tracking. What only the events read is one record a particle, so
+    // that an event brings in one line of it, not five (its particle is anywhere: at
+    // N = 1e6 each is a miss). The peak is apart: sample_chunk's vector pass reads it.
+    struct HopRecord {
+        double t0 = 0, x0 = 0;            // where and when the open hop left the bed
+        std::uint32_t sequence_hops = 0;  // hops of the open sequence (since a relaunch)
+        std::uint8_t open = 0, sequence_open = 0;
+    };
+    static_assert(sizeof(HopRecord) == 24);
+    std::vector<HopRecord> hop_;
+    std::vector<double> hop_peak_;
     // Per chunk of particles, one step's sums (see sample_chunk()).
     struct SamplePartial {
         std::vector<double> occupancy, sum_u;
