@@ -739,8 +739,19 @@ void ContactScheduler::finish_step(ParticleArrays& s) {
     std::swap(s.u, s.u_end);
     std::swap(s.v, s.v_end);
     const auto write_back = [&](Lane& L) {
-        for (std::uint32_t i : L.touched) {
-            const Segment& sg = L.paths[std::size_t(path_of_[i] & kIndexMask)].seg;
+        // Record k is touched[k]'s (touch() appends both). The particles are scattered,
+        // in the order of their first contact: their lines are requested a few ahead.
+        const std::size_t count = L.touched.size();
+        for (std::size_t k = 0; k < count; ++k) {
+            if (k + kPrefetchAhead < count) {
+                const std::uint32_t ahead = L.touched[k + kPrefetchAhead];
+                for (const std::vector<double>* a : {&s.x, &s.y, &s.u, &s.v})
+                    prefetch(a->data() + ahead);
+                prefetch(&s.resting[ahead]);
+                prefetch(&path_of_[ahead]);
+            }
+            const std::uint32_t i = L.touched[k];
+            const Segment& sg = L.paths[k].seg;
             const Vec2 p = sg.position(1.0), vel = sg.velocity(1.0);
             s.x[i] = p.x();
             s.y[i] = p.y();
