@@ -5,6 +5,8 @@
 // slots are reset), its capacity kept from step to step. Only membership is asked, so the
 // slot order (the hash) cannot change a result.
 #pragma once
+#include <algorithm>
+#include <bit>
 #include <cstdint>
 #include <vector>
 
@@ -12,6 +14,10 @@ namespace bedload {
 
 class PairSet {
   public:
+    // The key of the pair of slots i and j, the same either way round.
+    static std::uint64_t key(std::uint32_t i, std::uint32_t j) {
+        return (std::uint64_t(std::min(i, j)) << 32) | std::max(i, j);
+    }
     // Room for `pairs` without growing; the table stays at most half full.
     void reserve(std::size_t pairs) {
         if (2 * pairs > slots_.size()) rehash(table_size_for(pairs));
@@ -29,10 +35,9 @@ class PairSet {
             if (slots_[k] == kEmpty) return false;
         }
     }
-    // Adds `key` (not ~0); false if it was there already.
+    // Adds `key` (from key(i, j)); false if it was there already.
     bool insert(std::uint64_t key) {
-        if (2 * (filled_.size() + 1) > slots_.size())
-            rehash(table_size_for(2 * filled_.size() + 1));
+        if (2 * (filled_.size() + 1) > slots_.size()) reserve(2 * (filled_.size() + 1));
         std::size_t k = home(key);
         for (; slots_[k] != kEmpty; k = (k + 1) & mask_)
             if (slots_[k] == key) return false;
@@ -58,8 +63,7 @@ class PairSet {
         for (const std::uint32_t k : filled_) keys.push_back(slots_[k]);
         slots_.assign(size, kEmpty);
         mask_ = size - 1;
-        shift_ = 64;
-        for (std::size_t s = size; s > 1; s /= 2) --shift_;
+        shift_ = 64 - std::countr_zero(size);  // size is a power of two
         filled_.clear();
         filled_.reserve(size / 2);
         for (const std::uint64_t key : keys) insert(key);

@@ -19,9 +19,6 @@ double seconds_since(Clock::time_point t0) {
     return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 constexpr std::uint32_t kMaxBedContactsPerStep = 16;
-std::uint64_t pair_key(std::uint32_t i, std::uint32_t j) {
-    return (std::uint64_t(std::min(i, j)) << 32) | std::max(i, j);
-}
 // Brings particle i's fields towards the cache: a contact reads a dozen arrays at one
 // index, and without this each is a separate miss (the bed stage at N >= 1e5).
 void prefetch_particle(const ParticleArrays& s, std::uint32_t i) {
@@ -247,7 +244,7 @@ void ContactScheduler::schedule_pair(const ParticleArrays& s, const PairSet& pap
         if ((end_position(s, i) - end_position(s, j) - shift).squaredNorm() >=
             physics_.d * physics_.d)
             return;
-        if (paper_done.contains(pair_key(i, j))) return;
+        if (paper_done.contains(PairSet::key(i, j))) return;
     }
     const Segment si = path(s, i);
     const Segment sj = path(s, j);
@@ -387,9 +384,7 @@ void ContactScheduler::apply_pair(Lane& L, ParticleArrays& s, const Candidate& c
         L.counters.max_relative_energy_gain =
             std::max(L.counters.max_relative_energy_gain, ev.energy_change / ke_before);
     }
-    if (paper_mode_) {
-        L.paper_done.insert(pair_key(i, j));
-    }
+    if (paper_mode_) L.paper_done.insert(PairSet::key(i, j));
     replace_path(L, s, i, restart(s, i, c.r, pi, out.v1));
     replace_path(L, s, j, restart(s, j, c.r, pj, out.v2));
 }

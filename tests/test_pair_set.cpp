@@ -3,7 +3,6 @@
 // other), clears that reset only what was filled, and a second insertion of a pair.
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cstdint>
 #include <set>
 
@@ -15,7 +14,7 @@ using namespace bedload;
 namespace {
 
 std::uint64_t pair_of(std::uint32_t i, std::uint32_t j) {
-    return (std::uint64_t(std::min(i, j)) << 32) | std::max(i, j);
+    return PairSet::key(i, j);
 }
 
 TEST(PairSet, AnswersAsAnOrderedSetThroughGrowthAndClears) {
