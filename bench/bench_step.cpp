@@ -281,6 +281,8 @@ void step_benchmark(benchmark::State& state, const Variant& v, int threads) {
     const ContactCounters c0 = e.contacts().counters();
     const std::uint64_t lanes0 = e.contacts().lane_steps(),
                         fallbacks0 = e.contacts().lane_fallbacks();
+    const std::uint64_t fused0 = e.contacts().fused_steps(),
+                        unfused0 = e.contacts().fused_fallbacks();
     const std::uint64_t k0 = sp->step;
     // Counted around each step only: the harness allocates a dozen times per benchmark
     // run between its iterations, which is not the engine's doing.
@@ -304,6 +306,10 @@ void step_benchmark(benchmark::State& state, const Variant& v, int threads) {
     // Steps whose contacts ran in parallel lanes, and lane steps undone and run serially.
     state.counters["lane_steps"] = double(e.contacts().lane_steps() - lanes0) / steps;
     state.counters["lane_fallbacks"] = double(e.contacts().lane_fallbacks() - fallbacks0) / steps;
+    // Steps whose contacts ran fused into the integrator's pass (one thread, N >= 65536),
+    // and those undone and run after it.
+    state.counters["fused_steps"] = double(e.contacts().fused_steps() - fused0) / steps;
+    state.counters["fused_fallbacks"] = double(e.contacts().fused_fallbacks() - unfused0) / steps;
     state.counters["first_step_ms"] = sp->first_step_s * 1e3;
 }
 

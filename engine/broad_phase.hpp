@@ -33,6 +33,7 @@ class BroadPhase {
             for (std::size_t i = 0; i < n; ++i) order_[i] = place_[i] = std::uint32_t(i);
             keys_.resize(n);
         }
+        slots_end_.resize(chunks(n));
         // Insertion sort on the previous order, ties by index: O(N) when nearly sorted.
         // Each chunk of places is sorted on its own (in parallel), then the seams: the
         // few elements that belong before a chunk's start. A shuffled order (a first step,
@@ -74,15 +75,23 @@ class BroadPhase {
             }
             for (; k < last && moves <= budget; ++k) moves += insert(k, first);
             if (moves > budget) too_far = true;
+            note_slots(first / kChunk);
         });
         if (!too_far) {
             std::size_t moves = 0;
             const std::size_t budget = 16 * n + 64;
-            for (std::size_t seam = kChunk; seam < n && moves <= budget; seam += kChunk)
+            for (std::size_t seam = kChunk; seam < n && moves <= budget; seam += kChunk) {
                 // The chunk after the seam is sorted: once one element is in place, so is
                 // the rest of it.
-                for (std::size_t k = seam; k < n && before(k, k - 1) && moves <= budget; ++k)
-                    moves += insert(k, 0);
+                std::size_t lowest = seam, k = seam;
+                for (; k < n && before(k, k - 1) && moves <= budget; ++k) {
+                    const std::size_t moved = insert(k, 0);
+                    moves += moved;
+                    lowest = std::min(lowest, k - moved);
+                }
+                if (k > seam)  // the places [lowest, k) changed hands
+                    for (std::size_t c = lowest / kChunk; c <= (k - 1) / kChunk; ++c) note_slots(c);
+            }
             if (moves > budget) too_far = true;
         }
         if (too_far) {
@@ -92,6 +101,7 @@ class BroadPhase {
             for_chunks(n, [&](std::size_t first, std::size_t last) {
                 gather_keys(x, first, last);
                 for (std::size_t k = first; k < last; ++k) place_[order_[k]] = std::uint32_t(k);
+                note_slots(first / kChunk);
             });
         }
     }
@@ -103,8 +113,14 @@ class BroadPhase {
     void renumber() {
         for_chunks(order_.size(), [&](std::size_t first, std::size_t last) {
             for (std::size_t k = first; k < last; ++k) order_[k] = place_[k] = std::uint32_t(k);
+            slots_end_[first / kChunk] = std::uint32_t(last);
         });
     }
+
+    // One past the largest slot (storage index) among the places of chunk c, [c kChunk,
+    // (c + 1) kChunk): when the integrator's pass has reached it, every particle of those
+    // places has moved (tile fusion, scheduler.hpp).
+    std::uint32_t slots_end(std::size_t chunk) const { return slots_end_[chunk]; }
 
     // Whether sweep_pairs must visit every pair: the oracle, or a domain so short that
     // a reach of `window` could meet the same neighbour on both sides.
@@ -246,6 +262,18 @@ class BroadPhase {
         return out_of_order == 0;
     }
 
+    // slots_end_[chunk], from the chunk's places.
+    void note_slots(std::size_t chunk) {
+        const std::size_t first = chunk * kChunk,
+                          width = std::min(order_.size(), first + kChunk) - first;
+        const std::uint32_t* __restrict slots = order_.data() + first;
+        std::uint32_t hi = 0;
+        // A conditional, not std::max: GCC 12 vectorises only this for unsigned ints.
+#pragma omp simd reduction(max : hi)
+        for (std::size_t c = 0; c < width; ++c) hi = slots[c] > hi ? slots[c] : hi;
+        slots_end_[chunk] = hi + 1;
+    }
+
     // keys[k] = x[order[k]] for the places [first, last).
     void gather_keys(const std::vector<double>& x, std::size_t first, std::size_t last) {
         const std::uint32_t* __restrict order = order_.data() + first;
@@ -260,6 +288,7 @@ class BroadPhase {
     std::vector<std::uint32_t> order_;
     std::vector<double> keys_;
     std::vector<std::uint32_t> place_;  // inverse of order_
+    std::vector<std::uint32_t> slots_end_;
 };
 
 }  // namespace bedload

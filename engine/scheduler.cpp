@@ -116,11 +116,20 @@ void ContactScheduler::reserve(std::size_t n) {
     for (auto& found : found_) found.reserve(contacts);
     scratch_.resize(std::size_t(max_threads()));
     for (Scratch& sc : scratch_) sc.reach_hi.resize(kChunk), sc.picked.resize(kChunk);
+    const std::size_t tiles = std::max<std::size_t>(2, n / tile_places_);
+    for (auto* a :
+         {&tiles_.cuts, &tiles_.ready, &tiles_.run_order, &tiles_.bed_head, &tiles_.bed_tail})
+        a->reserve(tiles);
+    tiles_.bed_link.reserve(contacts);
+    tiles_.found.reserve(contacts);
 }
 
-void ContactScheduler::begin_step(ParticleArrays& s, double t, std::vector<Event>& events) {
+void ContactScheduler::begin_step(ParticleArrays& s, double t, double dt,
+                                  std::vector<Event>& events) {
     const std::size_t n = s.size();
     clear_step(n);
+    t0_ = t;
+    dt_ = dt;
     const double d = physics_.d;
     auto t_start = Clock::now();
     if (pairs_on_) broad_.build(s.x, periodic_);
@@ -166,6 +175,9 @@ void ContactScheduler::begin_step(ParticleArrays& s, double t, std::vector<Event
         events.push_back(Event{t, EventKind::relaunch, std::int32_t(i), -1, s.x[i], y_pick});
     }
     bed_seconds_ += seconds_since(t_start);
+    t_start = Clock::now();
+    tiles_.active = cut_tiles(s);
+    pair_seconds_ += seconds_since(t_start);
 }
 
 Segment ContactScheduler::chord(const ParticleArrays& s, std::uint32_t i) const {
@@ -199,7 +211,7 @@ void ContactScheduler::replace_path(Lane& L, ParticleArrays& s, std::uint32_t i,
 void ContactScheduler::save(Lane& L, const ParticleArrays& s, std::uint32_t i) {
     // Before its first contact of the step a particle has no record (paper and ordered
     // timing), so that is when its fields are saved; one lane is never undone.
-    if (active_lanes_ == 1 || path_of_[i] >= 0) return;
+    if (!undoable_ || path_of_[i] >= 0) return;
     L.saved.push_back(Saved{i, s.resting[i], s.patch_active[i], s.contact[i]});
 }
 
@@ -267,7 +279,7 @@ void ContactScheduler::schedule_particle(Lane& L, ParticleArrays& s, std::uint32
     schedule_bed(s, i, found);
     if (pairs_on_ && !s.resting[i]) {
         const double reach = physics_.d + L.max_excursion;
-        const bool alone = active_lanes_ == 1;
+        const bool alone = !undoable_;
         broad_.for_each_near(i, hull_lo(s, i) - reach, hull_hi(s, i) + reach, [&](std::uint32_t j) {
             // Another lane's particle is off limits (it may be changing right now).
             if (!alone && !in_lane(L, broad_.place(j))) {
@@ -439,112 +451,115 @@ double ContactScheduler::find_bed_candidates(ParticleArrays& s, std::size_t firs
 
 void ContactScheduler::find_pair_candidates(const ParticleArrays& s) {
     if (!pairs_on_) return;
-    const double d = physics_.d, reach = d + max_excursion_;
-    const double window = d + 2.0 * max_excursion_;
-    const std::uint32_t* order = broad_.order().data();
-    const double* keys = broad_.keys().data();
-    constexpr double inf = std::numeric_limits<double>::infinity();
-    const PairSet no_pairs_done;  // no collision yet this step
     // The residual overlap left by the previous step (a check, spec 3) is measured on
     // the same sweep, at the start positions.
     counters_.max_overlap =
         max_over_chunks(s.size(), counters_.max_overlap, [&](std::size_t first, std::size_t last) {
-            std::vector<Candidate>& found = found_[std::size_t(thread_id())];
-            double overlap = 0.0;
-            const double* __restrict xe = s.x_end.data();
-            const double* __restrict y = s.y.data();
-            const double* __restrict ye = s.y_end.data();
-            const std::uint8_t* __restrict resting = s.resting.data();
-            constexpr double end_margin = 1.0 + 1e-6;  // x + (x_end - x) is x_end to an ulp of x
-            // A pair of places within reach, with its particles' swept x ranges: the residual
-            // overlap at the start, then the candidate's tests. The x ranges, on the nearest
-            // image, come within d; for chords the swept heights too, and in paper timing
-            // schedule_pair's end test, with a margin for its rounding (a filter only:
-            // schedule_pair decides). All are evaluated and joined without branches: each is
-            // a coin toss for the pairs swept, and a mispredicted branch cost more than the
-            // rest of the test. Resting particles are no one's partners.
-            const auto visit = [&](std::size_t k, std::size_t m, double shift, double lo_i,
-                                   double hi_i, double lo_j, double hi_j, bool chords)
-                __attribute__((always_inline)) {
-                const std::uint32_t i = order[k], j = order[m];
-                const bool live = (resting[i] | resting[j]) == 0;
-                const double dx = keys[k] - keys[m] - shift, dy = y[i] - y[j];
-                const double gap2 = dx * dx + dy * dy;
-                const bool overlapping = live & (keys[m] + shift - keys[k] < d) & (gap2 < d * d);
-                overlap = std::max(overlap, overlapping ? d - std::sqrt(gap2) : 0.0);
-                bool near = live & !(lo_j + shift > hi_i + d) & !(lo_i > hi_j + shift + d);
-                if (chords) {
-                    const bool y_near = !(std::min(y[j], ye[j]) > std::max(y[i], ye[i]) + d) &
-                                        !(std::min(y[i], ye[i]) > std::max(y[j], ye[j]) + d);
-                    const double ex = xe[i] - xe[j] - shift, ey = ye[i] - ye[j];
-                    const bool ends_near = !paper_mode_ | (ex * ex + ey * ey < end_margin * d * d);
-                    near = near & y_near & ends_near;
-                }
-                if (near) schedule_pair(s, no_pairs_done, i, j, found);
-            };
-            if (!dense_mode_) {
-                // No particle has a record yet: every path is its chord, and x_start is
-                // the sorted key, so the sweep reads only the keys and x_end.
-                const auto pair = [&](std::size_t k, std::size_t m, double shift)
-                    __attribute__((always_inline)) {
-                    const std::uint32_t i = order[k], j = order[m];
-                    visit(k, m, shift, std::min(keys[k], xe[i]), std::max(keys[k], xe[i]),
-                          std::min(keys[m], xe[j]), std::max(keys[m], xe[j]), true);
-                };
-                const auto limit = [&](std::size_t k) {
-                    const std::uint32_t i = order[k];
-                    return resting[i] ? -inf : reach_ahead(keys[k], xe[i], reach);
-                };
-                if (broad_.sweeps_all(window)) {
-                    broad_.sweep_pairs(first, last, window, limit, pair);
-                    return overlap;
-                }
-                // The layer is dilute: most places have no one within reach ahead. A
-                // vector pass computes every reach, a branch-free pass picks the places
-                // whose next neighbour lies within it, and only those are swept.
-                Scratch& sc = scratch_[std::size_t(thread_id())];
-                double* __restrict hi = sc.reach_hi.data();
-                std::uint32_t* __restrict picked = sc.picked.data();
-                const std::size_t width = last - first;
-                const std::uint32_t* __restrict place_order = order + first;
-                const double* __restrict place_key = keys + first;
-                const double reach_c = reach;
-#pragma omp simd
-                for (std::size_t c = 0; c < width; ++c)
-                    hi[c] = reach_ahead(place_key[c], xe[place_order[c]], reach_c);
-                // The pick reads two arrays in order; resting particles, which sweep no
-                // one (and are skipped as partners), are left out after it: they are few.
-                std::size_t count = 0;
-                const std::size_t inner = std::min(last, s.size() - 1);
-                const double* __restrict next_key = keys + 1;
-                for (std::size_t k = first; k < inner; ++k) {
-                    picked[count] = std::uint32_t(k);
-                    count += next_key[k] <= hi[k - first];
-                }
-                // The last place: its next is an image.
-                for (std::size_t k = inner; k < last; ++k) {
-                    picked[count] = std::uint32_t(k);
-                    count += broad_.next_key(k) <= hi[k - first];
-                }
-                for (std::size_t c = 0; c < count; ++c)
-                    if (!resting[order[picked[c]]])
-                        broad_.sweep_from(picked[c], hi[picked[c] - first], pair);
-                return overlap;
-            }
-            broad_.sweep_pairs(
-                first, last, window,
-                [&](std::size_t k) {
-                    const std::uint32_t i = order[k];
-                    return s.resting[i] ? -inf : hull_hi(s, i) + reach;
-                },
-                [&](std::size_t k, std::size_t m, double shift) {
-                    // Dense timing: every path is a record, none a chord.
-                    const std::uint32_t i = order[k], j = order[m];
-                    visit(k, m, shift, hull_lo(s, i), hull_hi(s, i), hull_lo(s, j), hull_hi(s, j),
-                          false);
-                });
-            return overlap;
+            return sweep_places(s, first, last, max_excursion_, scratch_[std::size_t(thread_id())],
+                                found_[std::size_t(thread_id())]);
         });
+}
+
+double ContactScheduler::sweep_places(const ParticleArrays& s, std::size_t first, std::size_t last,
+                                      double excursion, Scratch& sc,
+                                      std::vector<Candidate>& found) const {
+    const double d = physics_.d, reach = d + excursion;
+    const double window = d + 2.0 * excursion;
+    const std::uint32_t* order = broad_.order().data();
+    const double* keys = broad_.keys().data();
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    const PairSet no_pairs_done;  // no collision yet this step
+    double overlap = 0.0;
+    const double* __restrict xe = s.x_end.data();
+    const double* __restrict y = s.y.data();
+    const double* __restrict ye = s.y_end.data();
+    const std::uint8_t* __restrict resting = s.resting.data();
+    constexpr double end_margin = 1.0 + 1e-6;  // x + (x_end - x) is x_end to an ulp of x
+    // A pair of places within reach, with its particles' swept x ranges: the residual
+    // overlap at the start, then the candidate's tests. The x ranges, on the nearest
+    // image, come within d; for chords the swept heights too, and in paper timing
+    // schedule_pair's end test, with a margin for its rounding (a filter only:
+    // schedule_pair decides). All are evaluated and joined without branches: each is
+    // a coin toss for the pairs swept, and a mispredicted branch cost more than the
+    // rest of the test. Resting particles are no one's partners.
+    const auto visit = [&](std::size_t k, std::size_t m, double shift, double lo_i, double hi_i,
+                           double lo_j, double hi_j, bool chords) __attribute__((always_inline)) {
+        const std::uint32_t i = order[k], j = order[m];
+        const bool live = (resting[i] | resting[j]) == 0;
+        const double dx = keys[k] - keys[m] - shift, dy = y[i] - y[j];
+        const double gap2 = dx * dx + dy * dy;
+        const bool overlapping = live & (keys[m] + shift - keys[k] < d) & (gap2 < d * d);
+        overlap = std::max(overlap, overlapping ? d - std::sqrt(gap2) : 0.0);
+        bool near = live & !(lo_j + shift > hi_i + d) & !(lo_i > hi_j + shift + d);
+        if (chords) {
+            const bool y_near = !(std::min(y[j], ye[j]) > std::max(y[i], ye[i]) + d) &
+                                !(std::min(y[i], ye[i]) > std::max(y[j], ye[j]) + d);
+            const double ex = xe[i] - xe[j] - shift, ey = ye[i] - ye[j];
+            const bool ends_near = !paper_mode_ | (ex * ex + ey * ey < end_margin * d * d);
+            near = near & y_near & ends_near;
+        }
+        if (near) schedule_pair(s, no_pairs_done, i, j, found);
+    };
+    if (!dense_mode_) {
+        // No particle has a record yet: every path is its chord, and x_start is
+        // the sorted key, so the sweep reads only the keys and x_end.
+        const auto pair = [&](std::size_t k, std::size_t m, double shift)
+            __attribute__((always_inline)) {
+            const std::uint32_t i = order[k], j = order[m];
+            visit(k, m, shift, std::min(keys[k], xe[i]), std::max(keys[k], xe[i]),
+                  std::min(keys[m], xe[j]), std::max(keys[m], xe[j]), true);
+        };
+        const auto limit = [&](std::size_t k) {
+            const std::uint32_t i = order[k];
+            return resting[i] ? -inf : reach_ahead(keys[k], xe[i], reach);
+        };
+        if (broad_.sweeps_all(window)) {
+            broad_.sweep_pairs(first, last, window, limit, pair);
+            return overlap;
+        }
+        // The layer is dilute: most places have no one within reach ahead. A
+        // vector pass computes every reach, a branch-free pass picks the places
+        // whose next neighbour lies within it, and only those are swept.
+        double* __restrict hi = sc.reach_hi.data();
+        std::uint32_t* __restrict picked = sc.picked.data();
+        const std::size_t width = last - first;
+        const std::uint32_t* __restrict place_order = order + first;
+        const double* __restrict place_key = keys + first;
+        const double reach_c = reach;
+#pragma omp simd
+        for (std::size_t c = 0; c < width; ++c)
+            hi[c] = reach_ahead(place_key[c], xe[place_order[c]], reach_c);
+        // The pick reads two arrays in order; resting particles, which sweep no
+        // one (and are skipped as partners), are left out after it: they are few.
+        std::size_t count = 0;
+        const std::size_t inner = std::min(last, s.size() - 1);
+        const double* __restrict next_key = keys + 1;
+        for (std::size_t k = first; k < inner; ++k) {
+            picked[count] = std::uint32_t(k);
+            count += next_key[k] <= hi[k - first];
+        }
+        // The last place: its next is an image.
+        for (std::size_t k = inner; k < last; ++k) {
+            picked[count] = std::uint32_t(k);
+            count += broad_.next_key(k) <= hi[k - first];
+        }
+        for (std::size_t c = 0; c < count; ++c)
+            if (!resting[order[picked[c]]])
+                broad_.sweep_from(picked[c], hi[picked[c] - first], pair);
+        return overlap;
+    }
+    broad_.sweep_pairs(
+        first, last, window,
+        [&](std::size_t k) {
+            const std::uint32_t i = order[k];
+            return s.resting[i] ? -inf : hull_hi(s, i) + reach;
+        },
+        [&](std::size_t k, std::size_t m, double shift) {
+            // Dense timing: every path is a record, none a chord.
+            const std::uint32_t i = order[k], j = order[m];
+            visit(k, m, shift, hull_lo(s, i), hull_hi(s, i), hull_lo(s, j), hull_hi(s, j), false);
+        });
+    return overlap;
 }
 
 void ContactScheduler::collect_candidates(Lane& L) {
@@ -612,16 +627,24 @@ bool ContactScheduler::split_lanes(const ParticleArrays& s, std::size_t count) {
 }
 
 bool ContactScheduler::lanes_stayed_apart(const ParticleArrays& s) const {
+    double excursion = max_excursion_;
+    std::uint32_t cuts[64];
+    for (std::size_t l = 0; l < active_lanes_; ++l) {
+        excursion = std::max(excursion, lanes_[l].max_excursion);
+        cuts[l] = lanes_[l].first_place;
+    }
+    return stayed_apart(s, cuts, active_lanes_, excursion);
+}
+
+bool ContactScheduler::stayed_apart(const ParticleArrays& s, const std::uint32_t* cuts,
+                                    std::size_t count, double excursion) const {
     // Across every cut, the paths swept this step on either side stay d apart: then no
     // contact joined two lanes, and one lane would have found exactly the same contacts.
     const std::uint32_t* order = broad_.order().data();
     const double* keys = broad_.keys().data();
-    double excursion = max_excursion_;
-    for (std::size_t l = 0; l < active_lanes_; ++l)
-        excursion = std::max(excursion, lanes_[l].max_excursion);
     const double d = physics_.d, span = 2.0 * excursion + d;
-    for (std::size_t l = 0; l < active_lanes_; ++l) {
-        const std::size_t cut = lanes_[l].first_place;
+    for (std::size_t l = 0; l < count; ++l) {
+        const std::size_t cut = cuts[l];
         // The highest reach of the paths before the cut, the lowest after it.
         double before = -std::numeric_limits<double>::infinity();
         double after = std::numeric_limits<double>::infinity();
@@ -637,6 +660,193 @@ bool ContactScheduler::lanes_stayed_apart(const ParticleArrays& s) const {
         });
         if (!(before + d < after)) return false;
     }
+    return true;
+}
+
+namespace {
+constexpr std::uint32_t kNoCandidate = ~std::uint32_t(0);
+// The tiles' bound on this step's excursions in x, over the last step's: the velocities
+// change little in a step, and a bound passed only costs a step run again after the pass.
+constexpr double kTileBoundMargin = 1.5;
+}  // namespace
+
+bool ContactScheduler::cut_tiles(const ParticleArrays& s) {
+    const std::size_t n = s.size();
+    if (!fusion_enabled_ || max_threads() > 1 || n < fuse_min_ || !pairs_on_ || dense_mode_ ||
+        broad_.all_pairs() || broad_.size() != n || !(last_pass_excursion_ > 0.0))
+        return false;
+    Tiles& T = tiles_;
+    T.bound = kTileBoundMargin * last_pass_excursion_;
+    // A cut is a gap in the start x wider than d and two excursions: no chord reaches
+    // across it, and no pair is swept across it (the pass checks the bound).
+    const double gap = physics_.d + 2.0 * T.bound;
+    if (broad_.sweeps_all(gap)) return false;
+    const double* keys = broad_.keys().data();
+    const double before_first = periodic_.enabled ? keys[n - 1] - periodic_.length
+                                                  : -std::numeric_limits<double>::infinity();
+    const std::size_t count = std::max<std::size_t>(2, n / tile_places_);
+    T.cuts.clear();
+    for (std::size_t t = 0; t < count; ++t) {
+        std::size_t place = t * n / count;
+        const std::size_t end = std::min(n, place + n / (4 * count) + 1);
+        while (place < end && !(keys[place] - (place > 0 ? keys[place - 1] : before_first) > gap))
+            ++place;
+        if (place == end || (t > 0 && place <= T.cuts.back())) return false;
+        T.cuts.push_back(std::uint32_t(place));
+    }
+    // Each tile's readiness: one past the largest slot among its places, taken over the
+    // whole chunks of places it overlaps (the broad phase keeps them). The storage is
+    // sorted into this order every few steps, so a tile's slots are nearly its places.
+    const auto slots_end = [&](std::size_t first, std::size_t last) {
+        std::uint32_t end = 0;
+        if (first < last)
+            for (std::size_t c = first / kChunk; c <= (last - 1) / kChunk; ++c)
+                end = std::max(end, broad_.slots_end(c));
+        return end;
+    };
+    T.ready.resize(count);
+    T.run_order.resize(count);
+    for (std::size_t t = 0; t + 1 < count; ++t) T.ready[t] = slots_end(T.cuts[t], T.cuts[t + 1]);
+    T.ready[count - 1] = std::max(slots_end(T.cuts[count - 1], n), slots_end(0, T.cuts[0]));
+    for (std::size_t t = 0; t < count; ++t) T.run_order[t] = std::uint32_t(t);
+    std::sort(T.run_order.begin(), T.run_order.end(), [&](std::uint32_t a, std::uint32_t b) {
+        return T.ready[a] < T.ready[b] || (T.ready[a] == T.ready[b] && a < b);
+    });
+    T.bed_head.assign(count, kNoCandidate);
+    T.bed_tail.assign(count, kNoCandidate);
+    T.bed_link.clear();
+    T.next = T.bucketed = 0;
+    T.seen = 0.0;
+    T.failed = false;
+    lanes_[0].max_excursion = T.bound;
+    undoable_ = true;
+    return true;
+}
+
+std::size_t ContactScheduler::tile_of(std::uint32_t place) const {
+    const std::vector<std::uint32_t>& cuts = tiles_.cuts;
+    const auto above =
+        std::size_t(std::upper_bound(cuts.begin(), cuts.end(), place) - cuts.begin());
+    return above == 0 ? cuts.size() - 1 : above - 1;  // before the first cut: the last tile's
+}
+
+bool ContactScheduler::after_chunk(ParticleArrays& s, std::size_t last, double excursion) {
+    Tiles& T = tiles_;
+    if (!T.active || T.failed) return false;
+    T.seen = std::max(T.seen, excursion);
+    if (T.seen > T.bound) {  // the bound failed: the step's contacts run after the pass
+        T.failed = true;
+        return false;
+    }
+    // The chunk's bed candidates, each onto its tile's list. They come in slot order, and
+    // the slots nearly in the tiles' order: most are in the tile of the one before.
+    const std::vector<Candidate>& found = found_[0];
+    const std::size_t count = T.cuts.size();
+    T.bed_link.resize(found.size());
+    std::size_t t = count - 1;
+    for (; T.bucketed < found.size(); ++T.bucketed) {
+        const std::uint32_t place = broad_.place(found[T.bucketed].i);
+        if (!(t + 1 < count && place >= T.cuts[t] && place < T.cuts[t + 1])) t = tile_of(place);
+        const auto k = std::uint32_t(T.bucketed);
+        T.bed_link[k] = kNoCandidate;
+        (T.bed_head[t] == kNoCandidate ? T.bed_head[t] : T.bed_link[T.bed_tail[t]]) = k;
+        T.bed_tail[t] = k;
+    }
+    if (T.next == T.run_order.size() || T.ready[T.run_order[T.next]] > last) return false;
+    const auto t_start = Clock::now();
+    while (T.next < T.run_order.size() && T.ready[T.run_order[T.next]] <= last) {
+        run_tile(s, T.run_order[T.next++]);
+        if (lanes_[0].conflict) {
+            T.failed = true;
+            break;
+        }
+    }
+    pair_seconds_ += seconds_since(t_start);
+    return true;
+}
+
+void ContactScheduler::run_tile(ParticleArrays& s, std::size_t tile) {
+    Tiles& T = tiles_;
+    Lane& L = lanes_[0];
+    const std::size_t count = T.cuts.size(), n = s.size();
+    L.first_place = T.cuts[tile];
+    L.last_place = T.cuts[(tile + 1) % count];
+    L.pool.clear();
+    L.initial.clear();
+    L.heap.clear();
+    L.initial_next = 0;
+    const std::vector<Candidate>& bed = found_[0];
+    for (std::uint32_t k = T.bed_head[tile]; k != kNoCandidate; k = T.bed_link[k]) {
+        L.initial.push_back(key_of(bed[k], std::uint32_t(L.pool.size())));
+        L.pool.push_back(bed[k]);
+    }
+    // The tile's pair candidates: the pass's sweep, over the tile's places only.
+    T.found.clear();
+    double overlap = counters_.max_overlap;
+    const auto sweep = [&](std::size_t first, std::size_t last) {
+        for (std::size_t c = first; c < last; c += kChunk)
+            overlap = std::max(overlap, sweep_places(s, c, std::min(last, c + kChunk), T.bound,
+                                                     scratch_[0], T.found));
+    };
+    if (tile + 1 < count) {
+        sweep(T.cuts[tile], T.cuts[tile + 1]);
+    } else {
+        sweep(T.cuts[tile], n);
+        sweep(0, T.cuts[0]);
+    }
+    counters_.max_overlap = overlap;
+    for (const Candidate& c : T.found) {
+        if (!in_lane(L, broad_.place(c.i)) || !in_lane(L, broad_.place(c.j))) {
+            L.conflict = true;  // a pair across the cut: the bound was too small
+            return;
+        }
+        L.initial.push_back(key_of(c, std::uint32_t(L.pool.size())));
+        L.pool.push_back(c);
+    }
+    L.sort_initial();
+    run_lane(L, s);
+}
+
+bool ContactScheduler::finish_tiles(ParticleArrays& s, double pass_excursion,
+                                    std::vector<Event>& events) {
+    Tiles& T = tiles_;
+    Lane& L = lanes_[0];
+    T.active = false;
+    bool apart = !T.failed && T.next == T.run_order.size() && pass_excursion <= T.bound &&
+                 !force_lane_fallback_;
+    apart = apart && stayed_apart(s, T.cuts.data(), T.cuts.size(),
+                                  std::max(L.max_excursion, pass_excursion));
+    if (!apart) {
+        ++fused_fallbacks_;
+        undo_lanes(s);
+        undoable_ = false;
+        return false;
+    }
+    ++fused_steps_;
+    // Each tile's events are in time order. Sorted by their keys, and a key's events (a bed
+    // impact and the stop it causes) in the order they were emitted, they are in the one
+    // lane's order. (A merge of the tiles' runs through a heap cost 2.5 % of the step at
+    // 10^6: its branches are coin tosses.)
+    std::vector<HeapKey>& keys = L.initial;  // the tiles' scratch, free now
+    keys.clear();
+    for (std::size_t k = 0; k < L.events.size(); ++k) {
+        keys.push_back(L.event_keys[k]);
+        keys.back().slot = std::uint32_t(k);
+    }
+    sort_by_fraction(
+        keys, L.sorted, L.bucket_start, [](const HeapKey& k) { return k.r; },
+        [](const HeapKey& a, const HeapKey& b) { return b > a || (!(a > b) && a.slot < b.slot); });
+    // The events left the cache during the pass: each is requested a few ahead.
+    constexpr std::size_t ahead = 8;
+    for (std::size_t k = 0; k < keys.size(); ++k) {
+        if (k + ahead < keys.size()) {
+            const auto* e = reinterpret_cast<const char*>(&L.events[keys[k + ahead].slot]);
+            prefetch(e);
+            prefetch(e + sizeof(Event) - 1);
+        }
+        events.push_back(L.events[keys[k].slot]);
+    }
+    undoable_ = false;
     return true;
 }
 
@@ -792,6 +1002,8 @@ void add_counters(ContactCounters& into, const ContactCounters& d) {
 
 void ContactScheduler::clear_step(std::size_t n) {
     if (path_of_.size() != n) path_of_.assign(n, -1);
+    undoable_ = false;
+    tiles_.active = tiles_.failed = false;
     const auto threads = std::size_t(max_threads());
     if (found_.size() < threads) found_.resize(threads);
     if (scratch_.size() < threads) {
@@ -805,6 +1017,70 @@ void ContactScheduler::clear_step(std::size_t n) {
     pieces_.clear();
 }
 
+void ContactScheduler::run_contacts(ParticleArrays& s, std::vector<Event>& events) {
+    const std::size_t n = s.size();
+    const auto threads = std::size_t(max_threads());
+    find_pair_candidates(s);
+
+    // Lanes: with threads, a large system, chord paths (paper and ordered timing; dense
+    // paths are all records of lane 0) and a broad phase to cut along.
+    const bool lanes = threads > 1 && n >= kParallelMin && !dense_mode_ && pairs_on_ &&
+                       threads <= 32 && split_lanes(s, threads);
+    active_lanes_ = lanes ? threads : 1;
+    undoable_ = lanes;
+    for (std::size_t l = 0; l < active_lanes_; ++l) lanes_[l].max_excursion = max_excursion_;
+    bool fallback = false;
+    if (lanes) {
+        ++lane_steps_;
+        std::exception_ptr error;
+        bool conflict = false;
+#pragma omp parallel for schedule(static, 1) num_threads(int(active_lanes_)) reduction(|| \
+                                                                                       : conflict)
+        for (std::ptrdiff_t l = 0; l < std::ptrdiff_t(active_lanes_); ++l) {
+            Lane& L = lanes_[std::size_t(l)];
+            try {
+                collect_candidates(L);
+                L.sort_initial();
+                if (!L.conflict) run_lane(L, s);
+            } catch (...) {
+#pragma omp critical(bedload_lane_error)
+                if (!error) error = std::current_exception();
+                L.conflict = true;
+            }
+            conflict = conflict || L.conflict;
+        }
+        if (error) std::rethrow_exception(error);
+        fallback = conflict || force_lane_fallback_ || !lanes_stayed_apart(s);
+        if (fallback) {
+            ++lane_fallbacks_;
+            undo_lanes(s);
+            active_lanes_ = 1;
+            undoable_ = false;
+            lanes_[0].max_excursion = max_excursion_;
+        }
+    }
+    if (!lanes || fallback) {
+        collect_candidates(lanes_[0]);
+        lanes_[0].sort_initial();
+        run_lane(lanes_[0], s);
+    }
+
+    // The lanes' events in the one order of (r, kind, numbers), as one lane gives them.
+    std::size_t heads[64] = {};
+    for (;;) {
+        std::size_t best = active_lanes_;
+        for (std::size_t l = 0; l < active_lanes_; ++l) {
+            const Lane& L = lanes_[l];
+            if (heads[l] == L.events.size()) continue;
+            if (best == active_lanes_ ||
+                lanes_[best].event_keys[heads[best]] > L.event_keys[heads[l]])
+                best = l;
+        }
+        if (best == active_lanes_) break;
+        events.push_back(lanes_[best].events[heads[best]++]);
+    }
+}
+
 void ContactScheduler::resolve(ParticleArrays& s, double t, double dt, double max_excursion,
                                std::vector<Event>& events) {
     const std::size_t n = s.size();
@@ -812,7 +1088,6 @@ void ContactScheduler::resolve(ParticleArrays& s, double t, double dt, double ma
     t0_ = t;
     dt_ = dt;
     max_excursion_ = max_excursion;
-    const auto threads = std::size_t(max_threads());
     if (dense_mode_) {
         // The integrated path through both ends: the dense timing of spec 1.4.
         for (std::uint32_t i = 0; i < n; ++i) {
@@ -844,64 +1119,10 @@ void ContactScheduler::resolve(ParticleArrays& s, double t, double dt, double ma
         bed_seconds_ += seconds_since(t_start);
         t_start = Clock::now();  // (the other timings' bed work is in Engine::integrate)
     }
-    find_pair_candidates(s);
-
-    // Lanes: with threads, a large system, chord paths (paper and ordered timing; dense
-    // paths are all records of lane 0) and a broad phase to cut along.
-    const bool lanes = threads > 1 && n >= kParallelMin && !dense_mode_ && pairs_on_ &&
-                       threads <= 32 && split_lanes(s, threads);
-    active_lanes_ = lanes ? threads : 1;
-    for (std::size_t l = 0; l < active_lanes_; ++l) lanes_[l].max_excursion = max_excursion_;
-    bool fallback = false;
-    if (lanes) {
-        ++lane_steps_;
-        std::exception_ptr error;
-        bool conflict = false;
-#pragma omp parallel for schedule(static, 1) num_threads(int(active_lanes_)) reduction(|| \
-                                                                                       : conflict)
-        for (std::ptrdiff_t l = 0; l < std::ptrdiff_t(active_lanes_); ++l) {
-            Lane& L = lanes_[std::size_t(l)];
-            try {
-                collect_candidates(L);
-                L.sort_initial();
-                if (!L.conflict) run_lane(L, s);
-            } catch (...) {
-#pragma omp critical(bedload_lane_error)
-                if (!error) error = std::current_exception();
-                L.conflict = true;
-            }
-            conflict = conflict || L.conflict;
-        }
-        if (error) std::rethrow_exception(error);
-        fallback = conflict || force_lane_fallback_ || !lanes_stayed_apart(s);
-        if (fallback) {
-            ++lane_fallbacks_;
-            undo_lanes(s);
-            active_lanes_ = 1;
-            lanes_[0].max_excursion = max_excursion_;
-        }
-    }
-    if (!lanes || fallback) {
-        collect_candidates(lanes_[0]);
-        lanes_[0].sort_initial();
-        run_lane(lanes_[0], s);
-    }
-
-    // The lanes' events in the one order of (r, kind, numbers), as one lane gives them.
+    // The contacts ran fused into the pass (tiles), or run now, in lanes or as one.
+    last_pass_excursion_ = max_excursion;
+    if (!(tiles_.active && finish_tiles(s, max_excursion, events))) run_contacts(s, events);
     std::uint64_t processed = 0;
-    std::size_t heads[64] = {};
-    for (;;) {
-        std::size_t best = active_lanes_;
-        for (std::size_t l = 0; l < active_lanes_; ++l) {
-            const Lane& L = lanes_[l];
-            if (heads[l] == L.events.size()) continue;
-            if (best == active_lanes_ ||
-                lanes_[best].event_keys[heads[best]] > L.event_keys[heads[l]])
-                best = l;
-        }
-        if (best == active_lanes_) break;
-        events.push_back(lanes_[best].events[heads[best]++]);
-    }
     for (std::size_t l = 0; l < active_lanes_; ++l) {
         add_counters(counters_, lanes_[l].counters);
         processed += lanes_[l].processed;

@@ -5,6 +5,9 @@
 //  - ordered: every contact along the chords, several per particle, with a bounded budget.
 // How particles move between contacts is in segment.hpp, what a contact does in
 // bed_rebound.hpp and collisions.hpp, and who can touch whom in broad_phase.hpp.
+// Where the contacts run is an optimisation that never changes a bit: after the whole
+// pass as one lane, in lanes on several threads, or on one thread at large N in tiles
+// fused into the integrator's pass (after_chunk).
 #pragma once
 #include <algorithm>
 #include <cstdint>
@@ -44,15 +47,29 @@ class ContactScheduler {
     // The integrator, needed by dense timing to integrate the motion after a contact.
     void set_dynamics(const Dynamics& dynamics) { dynamics_ = &dynamics; }
 
-    // Start of a step: empties the step's working sets, sorts the broad phase and relaunches
-    // resting particles (spec 1.6 step 5).
-    void begin_step(ParticleArrays& s, double t, std::vector<Event>& events);
+    // Start of a step [t, t + dt]: empties the step's working sets, sorts the broad phase,
+    // relaunches resting particles (spec 1.6 step 5) and, on one thread at large N, cuts
+    // the sorted order into tiles whose contacts run during the integrator's pass.
+    void begin_step(ParticleArrays& s, double t, double dt, std::vector<Event>& events);
 
     // After the integrator, for the particles [first, last) (the engine's pass over each
     // chunk while it is in cache): finds the bed contacts of those whose chord comes down
     // to the bed, and returns their largest excursion in x. Nothing in dense timing, whose
     // paths resolve() builds first.
     double find_bed_candidates(ParticleArrays& s, std::size_t first, std::size_t last);
+
+    // Tile fusion (one thread, N >= kFuseMin): each tile's contacts run as soon as the
+    // integrator's pass has moved all of the tile's particles, while their lines are still
+    // in cache, instead of after the whole pass in time order across the domain (at 10^6
+    // a contact's two dozen lines were each a miss to memory). The tiles are lanes run one
+    // after another: resolve() checks that they stayed apart, as it checks the lanes, and
+    // undoes them and runs the step as one lane if not. Bitwise the same either way.
+    bool fusing() const { return tiles_.active && !tiles_.failed; }
+    // After the pass over the chunk ending at slot `last`, whose largest excursion was
+    // `excursion`: runs the tiles now ready. Returns whether any ran.
+    bool after_chunk(ParticleArrays& s, std::size_t last, double excursion);
+    // The pass met a non-finite state: the step's contacts run after it, as one lane.
+    void abandon_fusion() { tiles_.failed = tiles_.active; }
 
     // Resolves the contacts of the step [t, t + dt] and writes the final state into
     // (x, y, u, v); x is left unwrapped for the boundary stage. max_excursion: the largest
@@ -81,8 +98,28 @@ class ContactScheduler {
     std::uint64_t lane_fallbacks() const { return lane_fallbacks_; }
     // Tests: make every multi-lane step fall back, to check that the undo is exact.
     void force_lane_fallback(bool on) { force_lane_fallback_ = on; }
+    // Steps whose contacts ran fused into the pass, and those undone and run again after it.
+    std::uint64_t fused_steps() const { return fused_steps_; }
+    std::uint64_t fused_fallbacks() const { return fused_fallbacks_; }
+    // Tests and benchmarks: tile fusion on or off, and the places a tile aims at.
+    void set_fusion(bool on) { fusion_enabled_ = on; }
+    void set_tile_places(std::size_t places, std::size_t fuse_min) {
+        tile_places_ = places, fuse_min_ = fuse_min;
+    }
+    // Tiles of 2048 to 16384 places gave Ratios/scaling_1e6_to_1e4 1.33, 1.34, 1.38 and 1.39
+    // (2048, 4096, 8192, 16384; 4 to 7 runs each). At 10^5 the step's arrays fit the L3
+    // cache and fusion gained nothing (one thread over the bare kernel, 3 alternations:
+    // 0.385 fused, 0.396 not).
+    static constexpr std::size_t kTilePlaces = 4096;
+    static constexpr std::size_t kFuseMin = 262144;
 
   private:
+    // Per thread, one chunk of places or particles: the sweep's reach and the places (or
+    // particles) that a branch-free first pass picked out for the scalar work.
+    struct Scratch {
+        std::vector<double> reach_hi;
+        std::vector<std::uint32_t> picked;
+    };
     struct Candidate {
         double r;
         std::uint8_t kind;                 // 0 bed, 1 pair
@@ -226,6 +263,8 @@ class ContactScheduler {
     bool gap_before(const ParticleArrays& s, std::size_t place, double reach) const;
     // Whether the lanes' final paths stay more than d apart across every cut.
     bool lanes_stayed_apart(const ParticleArrays& s) const;
+    bool stayed_apart(const ParticleArrays& s, const std::uint32_t* cuts, std::size_t count,
+                      double excursion) const;
     void undo_lanes(ParticleArrays& s);
     // Lane L's candidates found before any contact, from every thread's list.
     void collect_candidates(Lane& L);
@@ -235,6 +274,18 @@ class ContactScheduler {
     void prepare_dense(ParticleArrays& s);
     // The pair candidates before any contact: one sweep over the sorted order, in parallel.
     void find_pair_candidates(const ParticleArrays& s);
+    // That sweep over the places [first, last) (at most kChunk), for excursions up to
+    // `excursion`, into `found`; returns the largest overlap at the start.
+    double sweep_places(const ParticleArrays& s, std::size_t first, std::size_t last,
+                        double excursion, Scratch& sc, std::vector<Candidate>& found) const;
+    // Tile fusion: the tiles cut at begin_step (false: the step is not fused), one tile's
+    // contacts, and at resolve() the tiles' events merged into one order.
+    bool cut_tiles(const ParticleArrays& s);
+    std::size_t tile_of(std::uint32_t place) const;
+    void run_tile(ParticleArrays& s, std::size_t tile);
+    bool finish_tiles(ParticleArrays& s, double pass_excursion, std::vector<Event>& events);
+    // The contacts after the whole pass: in lanes on several threads, else as one lane.
+    void run_contacts(ParticleArrays& s, std::vector<Event>& events);
     void finish_step(ParticleArrays& s);
     Stream stream(ParticleArrays& s, std::uint32_t i) {
         return Stream{seed_, domain_, s.contact[i].id, &s.contact[i].draws};
@@ -261,15 +312,29 @@ class ContactScheduler {
     double max_excursion_ = 0.0;
     // Per thread, the candidates found before any contact (collected by the lanes).
     std::vector<std::vector<Candidate>> found_;
-    // Per thread, one chunk of places or particles: the sweep's reach and the places (or
-    // particles) that a branch-free first pass picked out for the scalar work.
-    struct Scratch {
-        std::vector<double> reach_hi;
-        std::vector<std::uint32_t> picked;
-    };
     std::vector<Scratch> scratch_;
     std::uint64_t lane_steps_ = 0, lane_fallbacks_ = 0;
     bool force_lane_fallback_ = false;
+    // Whether the step's contacts may be undone (several lanes, or tiles): then a particle's
+    // fields are saved before its first contact, and a lane's neighbours are checked.
+    bool undoable_ = false;
+    // Tile fusion's state for the step: tile t is the sorted places [cuts[t], cuts[t + 1])
+    // (the last wraps around to cuts[0]); it is ready once the pass has reached slot
+    // ready[t], the end of its particles' slots. Tiles run in order of readiness.
+    struct Tiles {
+        std::vector<std::uint32_t> cuts, ready, run_order;
+        // The pass's bed candidates (found_[0]) listed per tile: heads, and links.
+        std::vector<std::uint32_t> bed_head, bed_tail, bed_link;
+        std::vector<Candidate> found;  // a tile's pair candidates
+        std::size_t next = 0, bucketed = 0;
+        double bound = 0, seen = 0;  // the excursions assumed, and those of the pass so far
+        bool active = false, failed = false;
+    };
+    Tiles tiles_;
+    bool fusion_enabled_ = true;
+    std::size_t tile_places_ = kTilePlaces, fuse_min_ = kFuseMin;
+    double last_pass_excursion_ = 0.0;  // the previous step's, for the tiles' bound
+    std::uint64_t fused_steps_ = 0, fused_fallbacks_ = 0;
     ContactCounters counters_;
     double bed_seconds_ = 0, pair_seconds_ = 0;
 };

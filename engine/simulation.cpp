@@ -88,7 +88,7 @@ void Engine::step(std::uint64_t step_index, bool counting) {
     const double t = double(step_index) * dt_;
     if (storage_sort_interval_ > 0 && ++steps_since_sort_ >= storage_sort_interval_) sort_storage();
     events_.clear();
-    scheduler_.begin_step(state_, t, events_);
+    scheduler_.begin_step(state_, t, dt_, events_);
 
     auto t0 = Clock::now();
     if (scene_.effects.turbulence) update_turbulence(scene_, state_, dt_, domain_);  // flow
@@ -121,10 +121,11 @@ double Engine::integrate(double t, Clock::time_point start) {
     for (ThreadSeconds& ts : pass_seconds_) ts = ThreadSeconds{};
     // On one thread each chunk starts when the last ended: two clock reads a chunk, as many
     // as the two stages took apart (at 8 particles a step, each read shows).
-    const bool serial = n < kParallelMin;
+    const bool fused = scheduler_.fusing();
+    const bool serial = n < kParallelMin || fused;
     Clock::time_point serial_clock = start;
     std::atomic<std::size_t> lost{0};
-    const double excursion = max_over_chunks(n, 0.0, [&](std::size_t first, std::size_t last) {
+    const auto chunk = [&](std::size_t first, std::size_t last) {
         const auto begin = serial ? serial_clock : Clock::now();
         const std::size_t bad =
             dynamics_.advance_chunk(physics_, dynamics_.rk45, state_, dt_, first, last);
@@ -140,7 +141,21 @@ double Engine::integrate(double t, Clock::time_point start) {
         ts.bed += std::chrono::duration<double>(done - integrated).count();
         if (serial) serial_clock = done;
         return worst;
-    });
+    };
+    double excursion = 0.0;
+    if (fused) {
+        // Tile fusion (scheduler.hpp): after each chunk, the contacts of the tiles whose
+        // particles have all been moved, while they are in cache.
+        for (std::size_t c = 0, count = chunks(n); c < count; ++c) {
+            const std::size_t first = c * kChunk, last = std::min(n, first + kChunk);
+            const double worst = chunk(first, last);
+            excursion = std::max(excursion, worst);
+            if (lost > 0) scheduler_.abandon_fusion();
+            if (scheduler_.after_chunk(state_, last, worst)) serial_clock = Clock::now();
+        }
+    } else {
+        excursion = max_over_chunks(n, 0.0, chunk);
+    }
     double integrator = 0, bed = 0;
     for (const ThreadSeconds& ts : pass_seconds_) integrator += ts.integrator, bed += ts.bed;
     if (!serial) {

@@ -61,13 +61,15 @@ struct Result {
     ContactCounters counters;
     std::vector<Event> events;
     std::uint64_t lane_steps = 0, lane_fallbacks = 0;
+    std::uint64_t fused_steps = 0, fused_fallbacks = 0;
 };
 
 // `steps` steps of the group on `threads` threads, statistics counting after the first 10,
 // the storage sorted into x order every `sort_interval` steps (storage_order.hpp; 0:
-// never). The states are returned by particle number, whatever slot each ended in.
+// never), the contacts fused into the pass in tiles of `tile_places` (0: not fused). The
+// states are returned by particle number, whatever slot each ended in.
 Result run(const Case& c, int threads, bool force_fallback = false,
-           std::uint32_t sort_interval = 16) {
+           std::uint32_t sort_interval = 16, std::size_t tile_places = 0) {
 #ifdef _OPENMP
     const int saved = omp_get_max_threads();
     omp_set_num_threads(threads);
@@ -87,6 +89,8 @@ Result run(const Case& c, int threads, bool force_fallback = false,
         st.v[i] = -0.3 + 0.6 * r(2);
     }
     e.scheduler().force_lane_fallback(force_fallback);
+    e.scheduler().set_fusion(tile_places > 0);
+    if (tile_places > 0) e.scheduler().set_tile_places(tile_places, 4 * tile_places);
     e.set_storage_sort_interval(sort_interval);
     std::vector<Event> events;
     for (int k = 0; k < c.steps; ++k) {
@@ -104,10 +108,16 @@ Result run(const Case& c, int threads, bool force_fallback = false,
         for (std::size_t k = 0; k < a.size(); ++k) out[std::size_t(st.id(k))] = a[k];
         return out;
     };
-    return {by_number(st.x),           by_number(st.y),
-            by_number(st.u),           by_number(st.v),
-            e.contacts().counters(),   events,
-            e.contacts().lane_steps(), e.contacts().lane_fallbacks()};
+    return {by_number(st.x),
+            by_number(st.y),
+            by_number(st.u),
+            by_number(st.v),
+            e.contacts().counters(),
+            events,
+            e.contacts().lane_steps(),
+            e.contacts().lane_fallbacks(),
+            e.contacts().fused_steps(),
+            e.contacts().fused_fallbacks()};
 }
 
 // The first index where two arrays differ in their bits, or -1.
@@ -202,6 +212,36 @@ TEST_P(Threads, LanesUndoneAndRunAgainGiveTheOneThreadBits) {
     }
     EXPECT_EQ(forced.lane_fallbacks, forced.lane_steps);
 #endif
+}
+
+// One thread, the contacts fused into the integrator's pass tile by tile (scheduler.hpp),
+// in tiles of 1024 places (the engine's are 4096, at N >= 262144): the one lane's bits.
+// Every step but the first (which has no excursion to bound the next by) is fused at
+// table 1's density; dense, gaps to cut at are rare and most steps are not.
+TEST_P(Threads, TilesFusedIntoThePassGiveTheOneLaneBits) {
+    const Case c = GetParam();
+    const Result one = run(c, 1), fused = run(c, 1, false, 16, 1024);
+    expect_same(c, one, fused, "after the pass vs fused into it");
+    EXPECT_EQ(one.fused_steps + one.fused_fallbacks, 0u);
+    std::printf("fused: %llu of %d steps, %llu more undone\n",
+                static_cast<unsigned long long>(fused.fused_steps), c.steps,
+                static_cast<unsigned long long>(fused.fused_fallbacks));
+    if (!c.dense) {
+        EXPECT_EQ(fused.fused_steps + fused.fused_fallbacks, std::uint64_t(c.steps - 1));
+        EXPECT_LE(fused.fused_fallbacks, std::uint64_t(c.steps / 10));
+    }
+}
+
+// Fused tiles undone at the end of the pass (as when they did not stay apart) and run
+// again after it: the same bits.
+TEST_P(Threads, FusedTilesUndoneGiveTheOneLaneBits) {
+    const Case c = GetParam();
+    const Result one = run(c, 1), forced = run(c, 1, true, 16, 1024);
+    expect_same(c, one, forced, "after the pass vs fused and undone");
+    EXPECT_EQ(forced.fused_steps, 0u);
+    if (!c.dense) {
+        EXPECT_EQ(forced.fused_fallbacks, std::uint64_t(c.steps - 1));
+    }
 }
 
 // Sorting the storage into x order moves particles between slots and changes nothing
