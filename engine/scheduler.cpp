@@ -117,9 +117,9 @@ void ContactScheduler::reserve(std::size_t n) {
     scratch_.resize(std::size_t(max_threads()));
     for (Scratch& sc : scratch_) sc.reach_hi.resize(kChunk), sc.picked.resize(kChunk);
     const std::size_t tiles = std::max<std::size_t>(2, n / tile_places_);
-    for (auto* a :
-         {&tiles_.cuts, &tiles_.ready, &tiles_.run_order, &tiles_.bed_head, &tiles_.bed_tail})
-        a->reserve(tiles);
+    for (auto* a : {&tiles_.cuts, &tiles_.ready, &tiles_.run_order, &tiles_.bed_head,
+                    &tiles_.bed_tail, &tiles_.run_starts})
+        a->reserve(tiles + 1);
     tiles_.bed_link.reserve(contacts);
     tiles_.found.reserve(contacts);
 }
@@ -715,6 +715,7 @@ bool ContactScheduler::cut_tiles(const ParticleArrays& s) {
     T.bed_head.assign(count, kNoCandidate);
     T.bed_tail.assign(count, kNoCandidate);
     T.bed_link.clear();
+    T.run_starts.clear();
     T.next = T.bucketed = 0;
     T.seen = 0.0;
     T.failed = false;
@@ -804,6 +805,7 @@ void ContactScheduler::run_tile(ParticleArrays& s, std::size_t tile) {
         L.pool.push_back(c);
     }
     L.sort_initial();
+    T.run_starts.push_back(std::uint32_t(L.events.size()));
     run_lane(L, s);
 }
 
@@ -823,16 +825,21 @@ bool ContactScheduler::finish_tiles(ParticleArrays& s, double pass_excursion,
         return false;
     }
     ++fused_steps_;
-    // Each tile's events are in time order. Sorted by their keys, and a key's events (a bed
-    // impact and the stop it causes) in the order they were emitted, they are in the one
-    // lane's order. (A merge of the tiles' runs through a heap cost 2.5 % of the step at
+    // The one lane's order is the tiles' runs of events merged by their heads' keys, as
+    // the lanes' are. A run is not always sorted (a contact found after another can be
+    // at the same r with a smaller key): merged by their heads, the runs give the order
+    // of their running maxima, so each event is sorted by its run's largest key so far,
+    // and then by its place in the run. (A merge through a heap cost 2.5 % of the step at
     // 10^6: its branches are coin tosses.)
     std::vector<HeapKey>& keys = L.initial;  // the tiles' scratch, free now
     keys.clear();
-    for (std::size_t k = 0; k < L.events.size(); ++k) {
-        keys.push_back(L.event_keys[k]);
-        keys.back().slot = std::uint32_t(k);
-    }
+    T.run_starts.push_back(std::uint32_t(L.events.size()));
+    for (std::size_t r = 0; r + 1 < T.run_starts.size(); ++r)
+        for (std::size_t k = T.run_starts[r]; k < T.run_starts[r + 1]; ++k) {
+            const HeapKey& key = L.event_keys[k];
+            keys.push_back(k == T.run_starts[r] || key > keys.back() ? key : keys.back());
+            keys.back().slot = std::uint32_t(k);
+        }
     sort_by_fraction(
         keys, L.sorted, L.bucket_start, [](const HeapKey& k) { return k.r; },
         [](const HeapKey& a, const HeapKey& b) { return b > a || (!(a > b) && a.slot < b.slot); });

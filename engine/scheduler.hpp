@@ -325,7 +325,8 @@ class ContactScheduler {
         std::vector<std::uint32_t> cuts, ready, run_order;
         // The pass's bed candidates (found_[0]) listed per tile: heads, and links.
         std::vector<std::uint32_t> bed_head, bed_tail, bed_link;
-        std::vector<Candidate> found;  // a tile's pair candidates
+        std::vector<std::uint32_t> run_starts;  // where each run tile's events begin
+        std::vector<Candidate> found;           // a tile's pair candidates
         std::size_t next = 0, bucketed = 0;
         double bound = 0, seen = 0;  // the excursions assumed, and those of the pass so far
         bool active = false, failed = false;
