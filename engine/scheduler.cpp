@@ -71,6 +71,7 @@ void ContactScheduler::Lane::reserve(std::size_t records, std::size_t contacts) 
     events.reserve(2 * contacts);
     event_keys.reserve(2 * contacts);
     saved.reserve(contacts);
+    saved_end.reserve(records);
 }
 
 void ContactScheduler::Lane::clear() {
@@ -85,6 +86,7 @@ void ContactScheduler::Lane::clear() {
     events.clear();
     event_keys.clear();
     saved.clear();
+    saved_end.clear();
     counters = ContactCounters{};
     processed = 0;
     conflict = false;
@@ -806,7 +808,24 @@ void ContactScheduler::run_tile(ParticleArrays& s, std::size_t tile) {
     }
     L.sort_initial();
     T.run_starts.push_back(std::uint32_t(L.events.size()));
+    const std::size_t first_record = L.touched.size();
     run_lane(L, s);
+    // While the tile's particles are in cache (the step's end at 10^6 wrote them back at
+    // random from memory). Their records stay, for the check of the cuts.
+    if (!L.conflict) write_back_records(L, s, first_record);
+}
+
+void ContactScheduler::write_back_records(Lane& L, ParticleArrays& s, std::size_t first) {
+    for (std::size_t k = first; k < L.touched.size(); ++k) {
+        const std::uint32_t i = L.touched[k];
+        const Segment& sg = L.paths[k].seg;
+        const Vec2 p = sg.position(1.0), vel = sg.velocity(1.0);
+        L.saved_end.push_back(EndState{s.x_end[i], s.y_end[i], s.u_end[i], s.v_end[i]});
+        s.x_end[i] = p.x();
+        s.y_end[i] = p.y();
+        s.u_end[i] = s.resting[i] ? 0.0 : vel.x();
+        s.v_end[i] = s.resting[i] ? 0.0 : vel.y();
+    }
 }
 
 bool ContactScheduler::finish_tiles(ParticleArrays& s, double pass_excursion,
@@ -825,6 +844,7 @@ bool ContactScheduler::finish_tiles(ParticleArrays& s, double pass_excursion,
         return false;
     }
     ++fused_steps_;
+    written_back_ = true;
     // The one lane's order is the tiles' runs of events merged by their heads' keys, as
     // the lanes' are. A run is not always sorted (a contact found after another can be
     // at the same r with a smaller key): merged by their heads, the runs give the order
@@ -864,6 +884,11 @@ void ContactScheduler::undo_lanes(ParticleArrays& s) {
             s.resting[v.i] = v.resting;
             s.patch_active[v.i] = v.patch_active;
             s.contact[v.i] = v.contact;
+        }
+        for (std::size_t k = 0; k < L.saved_end.size(); ++k) {
+            const std::uint32_t i = L.touched[k];
+            const EndState& e = L.saved_end[k];
+            s.x_end[i] = e.x, s.y_end[i] = e.y, s.u_end[i] = e.u, s.v_end[i] = e.v;
         }
         for (std::uint32_t i : L.touched) path_of_[i] = -1;
         L.clear();
@@ -950,6 +975,14 @@ void ContactScheduler::finish_step(ParticleArrays& s) {
     std::swap(s.y, s.y_end);
     std::swap(s.u, s.u_end);
     std::swap(s.v, s.v_end);
+    if (written_back_) {  // fused tiles wrote their records back: only the records go
+        written_back_ = false;
+        Lane& L = lanes_[0];
+        for (const std::uint32_t i : L.touched) path_of_[i] = -1;
+        L.touched.clear();
+        L.paths.clear();
+        return;
+    }
     const auto write_back = [&](Lane& L) {
         // Record k is touched[k]'s (touch() appends both). The particles are scattered,
         // in the order of their first contact: their lines are requested a few ahead.
@@ -1009,7 +1042,7 @@ void add_counters(ContactCounters& into, const ContactCounters& d) {
 
 void ContactScheduler::clear_step(std::size_t n) {
     if (path_of_.size() != n) path_of_.assign(n, -1);
-    undoable_ = false;
+    undoable_ = written_back_ = false;
     tiles_.active = tiles_.failed = false;
     const auto threads = std::size_t(max_threads());
     if (found_.size() < threads) found_.resize(threads);

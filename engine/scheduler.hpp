@@ -163,6 +163,10 @@ class ContactScheduler {
         std::uint8_t resting, patch_active;
         ContactFields contact;
     };
+    // The end state that a fused tile's record replaced (write_back_records), for the undo.
+    struct EndState {
+        double x, y, u, v;
+    };
     // The contacts of one stretch of the sorted x order, processed in time order. With
     // several threads the domain is cut into lanes at gaps no contact can cross this step,
     // and the lanes run at once; a lane that meets a particle of another lane flags a
@@ -186,7 +190,8 @@ class ContactScheduler {
         std::vector<Event> events;
         std::vector<HeapKey> event_keys;  // the candidate each event came from
         std::vector<Saved> saved;
-        ContactCounters counters;  // this step's, added to the scheduler's at the end
+        std::vector<EndState> saved_end;  // touched[k]'s, for the records written back
+        ContactCounters counters;         // this step's, added to the scheduler's at the end
         double max_excursion = 0.0;
         std::uint64_t processed = 0;
         std::uint32_t first_place = 0, last_place = 0;  // sorted places [first, last), circular
@@ -284,6 +289,9 @@ class ContactScheduler {
     std::size_t tile_of(std::uint32_t place) const;
     void run_tile(ParticleArrays& s, std::size_t tile);
     bool finish_tiles(ParticleArrays& s, double pass_excursion, std::vector<Event>& events);
+    // The end states of lane L's records from `first` on, written into the end arrays
+    // (which finish_step makes the state); the records stay until then.
+    void write_back_records(Lane& L, ParticleArrays& s, std::size_t first);
     // The contacts after the whole pass: in lanes on several threads, else as one lane.
     void run_contacts(ParticleArrays& s, std::vector<Event>& events);
     void finish_step(ParticleArrays& s);
@@ -318,6 +326,7 @@ class ContactScheduler {
     // Whether the step's contacts may be undone (several lanes, or tiles): then a particle's
     // fields are saved before its first contact, and a lane's neighbours are checked.
     bool undoable_ = false;
+    bool written_back_ = false;  // lane 0's records are in the end arrays already (tiles)
     // Tile fusion's state for the step: tile t is the sorted places [cuts[t], cuts[t + 1])
     // (the last wraps around to cuts[0]); it is ready once the pass has reached slot
     // ready[t], the end of its particles' slots. Tiles run in order of readiness.
