@@ -4,7 +4,8 @@
 // (8 particles per 0.2123 m) is stepped on 1 and on 2 threads from the same start; the
 // states (x, y, u, v) must agree bit for bit and so must the contact counters and the
 // event log. On 2 threads the contacts run in two lanes (scheduler.hpp); the lanes' undo
-// is checked by forcing every lane step to fall back to one lane.
+// is checked by forcing every lane step to fall back to one lane. On one thread at large
+// N they run in tiles fused into the integrator's pass, checked the same two ways.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
@@ -31,17 +32,18 @@ struct Case {
     int n;
     CollisionTiming timing;
     int steps;
-    bool dense = false;  // tau* = 1 and ten times the density: collisions in every lane
+    bool dense = false;    // tau* = 1 and ten times the density: collisions in every lane
+    bool periodic = true;  // periodic x, or a domain with open ends
 };
 
 void PrintTo(const Case& c, std::ostream* os) {
     *os << "N = " << c.n << ", " << to_string(c.timing) << " timing, " << c.steps << " steps"
-        << (c.dense ? ", dense" : "");
+        << (c.dense ? ", dense" : "") << (c.periodic ? "" : ", open ends");
 }
 
 std::string name_of(const ::testing::TestParamInfo<Case>& info) {
-    return fmt::format("N{}_{}{}", info.param.n, to_string(info.param.timing),
-                       info.param.dense ? "_dense" : "");
+    return fmt::format("N{}_{}{}{}", info.param.n, to_string(info.param.timing),
+                       info.param.dense ? "_dense" : "", info.param.periodic ? "" : "_open");
 }
 
 Scene group(const Case& c) {
@@ -49,7 +51,8 @@ Scene group(const Case& c) {
     s.mode = Mode::group;
     s.flow.tau_star = 0.16;
     if (c.dense) s.flow.u_star = 0.2506, s.flow.tau_star = 1.0;
-    s.effects.particle_collisions = s.effects.periodic_x = true;
+    s.effects.particle_collisions = true;
+    s.effects.periodic_x = c.periodic;
     s.numerics.collision_timing = c.timing;
     s.domain.length = c.n / (kTable1Density * (c.dense ? 10.0 : 1.0));
     s.particles.count = c.n;
@@ -253,11 +256,13 @@ TEST_P(Threads, SortedStorageGivesTheUnsortedBits) {
 }
 
 // 20000: the test size. 40003: above the current engine's parallel threshold
-// (32768), and neither a multiple of 8 (SIMD lanes) nor even (the thread split).
+// (32768), and neither a multiple of 8 (SIMD lanes) nor even (the thread split). Open
+// ends: no periodic image, so the first lane or tile starts at the domain's end.
 INSTANTIATE_TEST_SUITE_P(Group, Threads,
                          ::testing::Values(Case{20000, CollisionTiming::paper, 50},
                                            Case{40003, CollisionTiming::paper, 50},
                                            Case{20000, CollisionTiming::ordered, 50},
+                                           Case{20000, CollisionTiming::paper, 50, false, false},
                                            Case{20000, CollisionTiming::paper, 100, true},
                                            Case{20000, CollisionTiming::ordered, 100, true}),
                          name_of);
