@@ -306,7 +306,7 @@ void step_benchmark(benchmark::State& state, const Variant& v, int threads) {
     // Steps whose contacts ran in parallel lanes, and lane steps undone and run serially.
     state.counters["lane_steps"] = double(e.contacts().lane_steps() - lanes0) / steps;
     state.counters["lane_fallbacks"] = double(e.contacts().lane_fallbacks() - fallbacks0) / steps;
-    // Steps whose contacts ran fused into the integrator's pass (one thread, N >= 65536),
+    // Steps whose contacts ran fused into the integrator's pass (N >= 262144),
     // and those undone and run after it.
     state.counters["fused_steps"] = double(e.contacts().fused_steps() - fused0) / steps;
     state.counters["fused_fallbacks"] = double(e.contacts().fused_fallbacks() - unfused0) / steps;

@@ -33,6 +33,7 @@ class BroadPhase {
             for (std::size_t i = 0; i < n; ++i) order_[i] = place_[i] = std::uint32_t(i);
             keys_.resize(n);
         }
+        slots_begin_.resize(chunks(n));
         slots_end_.resize(chunks(n));
         // Insertion sort on the previous order, ties by index: O(N) when nearly sorted.
         // Each chunk of places is sorted on its own (in parallel), then the seams: the
@@ -113,13 +114,15 @@ class BroadPhase {
     void renumber() {
         for_chunks(order_.size(), [&](std::size_t first, std::size_t last) {
             for (std::size_t k = first; k < last; ++k) order_[k] = place_[k] = std::uint32_t(k);
+            slots_begin_[first / kChunk] = std::uint32_t(first);
             slots_end_[first / kChunk] = std::uint32_t(last);
         });
     }
 
-    // One past the largest slot (storage index) among the places of chunk c, [c kChunk,
-    // (c + 1) kChunk): when the integrator's pass has reached it, every particle of those
-    // places has moved (tile fusion, scheduler.hpp).
+    // The smallest slot (storage index) among the places of chunk c, [c kChunk, (c + 1)
+    // kChunk), and one past the largest: when the integrator's pass has reached the end,
+    // every particle of those places has moved (tile fusion, scheduler.hpp).
+    std::uint32_t slots_begin(std::size_t chunk) const { return slots_begin_[chunk]; }
     std::uint32_t slots_end(std::size_t chunk) const { return slots_end_[chunk]; }
 
     // Whether sweep_pairs must visit every pair: the oracle, or a domain so short that
@@ -262,15 +265,19 @@ class BroadPhase {
         return out_of_order == 0;
     }
 
-    // slots_end_[chunk], from the chunk's places.
+    // slots_begin_[chunk] and slots_end_[chunk], from the chunk's places.
     void note_slots(std::size_t chunk) {
         const std::size_t first = chunk * kChunk,
                           width = std::min(order_.size(), first + kChunk) - first;
         const std::uint32_t* __restrict slots = order_.data() + first;
-        std::uint32_t hi = 0;
-        // A conditional, not std::max: GCC 12 vectorises only this for unsigned ints.
-#pragma omp simd reduction(max : hi)
-        for (std::size_t c = 0; c < width; ++c) hi = slots[c] > hi ? slots[c] : hi;
+        std::uint32_t lo = ~std::uint32_t(0), hi = 0;
+        // Conditionals, not std::min and max: GCC 12 vectorises only these for unsigned ints.
+#pragma omp simd reduction(min : lo) reduction(max : hi)
+        for (std::size_t c = 0; c < width; ++c) {
+            lo = slots[c] < lo ? slots[c] : lo;
+            hi = slots[c] > hi ? slots[c] : hi;
+        }
+        slots_begin_[chunk] = lo;
         slots_end_[chunk] = hi + 1;
     }
 
@@ -288,7 +295,7 @@ class BroadPhase {
     std::vector<std::uint32_t> order_;
     std::vector<double> keys_;
     std::vector<std::uint32_t> place_;  // inverse of order_
-    std::vector<std::uint32_t> slots_end_;
+    std::vector<std::uint32_t> slots_begin_, slots_end_;
 };
 
 }  // namespace bedload

@@ -87,6 +87,7 @@ void ContactScheduler::Lane::clear() {
     event_keys.clear();
     saved.clear();
     saved_end.clear();
+    run_starts.clear();
     counters = ContactCounters{};
     processed = 0;
     conflict = false;
@@ -119,11 +120,17 @@ void ContactScheduler::reserve(std::size_t n) {
     scratch_.resize(std::size_t(max_threads()));
     for (Scratch& sc : scratch_) sc.reach_hi.resize(kChunk), sc.picked.resize(kChunk);
     const std::size_t tiles = std::max<std::size_t>(2, n / tile_places_);
-    for (auto* a : {&tiles_.cuts, &tiles_.ready, &tiles_.run_order, &tiles_.bed_head,
-                    &tiles_.bed_tail, &tiles_.run_starts})
-        a->reserve(tiles + 1);
-    tiles_.bed_link.reserve(contacts);
-    tiles_.found.reserve(contacts);
+    for (auto* a : {&tiles_.cuts, &tiles_.begin, &tiles_.ready, &tiles_.owner, &tiles_.run_order})
+        a->reserve(tiles);
+    tiles_.group.reserve(threads + 1);
+    tiles_.threads.resize(threads);
+    for (Tiles::Thread& own : tiles_.threads) {
+        own.bed_head.reserve(tiles);
+        own.bed_tail.reserve(tiles);
+        own.bed_link.reserve(contacts);
+        own.found.reserve(contacts / threads);
+    }
+    for (Lane& L : lanes_) L.run_starts.reserve(tiles + 1);
 }
 
 void ContactScheduler::begin_step(ParticleArrays& s, double t, double dt,
@@ -673,9 +680,10 @@ constexpr double kTileBoundMargin = 1.5;
 }  // namespace
 
 bool ContactScheduler::cut_tiles(const ParticleArrays& s) {
-    const std::size_t n = s.size();
-    if (!fusion_enabled_ || max_threads() > 1 || n < fuse_min_ || !pairs_on_ || dense_mode_ ||
-        broad_.all_pairs() || broad_.size() != n || !(last_pass_excursion_ > 0.0))
+    const std::size_t n = s.size(), threads = std::size_t(max_threads());
+    if (!fusion_enabled_ || n < fuse_min_ || !pairs_on_ || dense_mode_ || broad_.all_pairs() ||
+        broad_.size() != n || !(last_pass_excursion_ > 0.0) || threads > 32 ||
+        (threads > 1 && n < kParallelMin))
         return false;
     Tiles& T = tiles_;
     T.bound = kTileBoundMargin * last_pass_excursion_;
@@ -696,32 +704,61 @@ bool ContactScheduler::cut_tiles(const ParticleArrays& s) {
         if (place == end || (t > 0 && place <= T.cuts.back())) return false;
         T.cuts.push_back(std::uint32_t(place));
     }
-    // Each tile's readiness: one past the largest slot among its places, taken over the
-    // whole chunks of places it overlaps (the broad phase keeps them). The storage is
-    // sorted into this order every few steps, so a tile's slots are nearly its places.
-    const auto slots_end = [&](std::size_t first, std::size_t last) {
-        std::uint32_t end = 0;
+    // Each tile's slots, taken over the whole chunks of places it overlaps (the broad
+    // phase keeps them). The storage is sorted into this order every few steps, so a
+    // tile's slots are nearly its places.
+    const auto slots = [&](std::size_t first, std::size_t last, std::uint32_t& lo,
+                           std::uint32_t& hi) {
         if (first < last)
-            for (std::size_t c = first / kChunk; c <= (last - 1) / kChunk; ++c)
-                end = std::max(end, broad_.slots_end(c));
-        return end;
+            for (std::size_t c = first / kChunk; c <= (last - 1) / kChunk; ++c) {
+                lo = std::min(lo, broad_.slots_begin(c));
+                hi = std::max(hi, broad_.slots_end(c));
+            }
     };
-    T.ready.resize(count);
+    T.begin.assign(count, ~std::uint32_t(0));
+    T.ready.assign(count, 0);
+    for (std::size_t t = 0; t + 1 < count; ++t)
+        slots(T.cuts[t], T.cuts[t + 1], T.begin[t], T.ready[t]);
+    slots(T.cuts[count - 1], n, T.begin[count - 1], T.ready[count - 1]);
+    slots(0, T.cuts[0], T.begin[count - 1], T.ready[count - 1]);
+    // Whose each tile is: the thread whose part of the pass (max_over_chunks's) holds all
+    // its slots, else none (`threads`: a seam tile).
+    T.owner.resize(count);
+    for (std::size_t t = 0; t < count; ++t) {
+        T.owner[t] = std::uint32_t(threads);
+        for (std::size_t k = 0; k < threads; ++k)
+            if (T.begin[t] >= first_chunk(k, threads, n) * kChunk &&
+                T.ready[t] <= std::min(n, first_chunk(k + 1, threads, n) * kChunk))
+                T.owner[t] = std::uint32_t(k);
+    }
+    // By owner, then readiness (the seam tiles last).
     T.run_order.resize(count);
-    for (std::size_t t = 0; t + 1 < count; ++t) T.ready[t] = slots_end(T.cuts[t], T.cuts[t + 1]);
-    T.ready[count - 1] = std::max(slots_end(T.cuts[count - 1], n), slots_end(0, T.cuts[0]));
     for (std::size_t t = 0; t < count; ++t) T.run_order[t] = std::uint32_t(t);
     std::sort(T.run_order.begin(), T.run_order.end(), [&](std::uint32_t a, std::uint32_t b) {
+        if (T.owner[a] != T.owner[b]) return T.owner[a] < T.owner[b];
         return T.ready[a] < T.ready[b] || (T.ready[a] == T.ready[b] && a < b);
     });
-    T.bed_head.assign(count, kNoCandidate);
-    T.bed_tail.assign(count, kNoCandidate);
-    T.bed_link.clear();
-    T.run_starts.clear();
-    T.next = T.bucketed = 0;
-    T.seen = 0.0;
-    T.failed = false;
-    lanes_[0].max_excursion = T.bound;
+    T.group.assign(threads + 1, count);  // group[k]: the first of owner k's tiles
+    for (std::size_t k = count; k-- > 0;) T.group[T.owner[T.run_order[k]]] = k;
+    for (std::size_t k = threads; k-- > 0;) T.group[k] = std::min(T.group[k], T.group[k + 1]);
+    if (T.threads.size() < threads) T.threads.resize(threads);
+    for (std::size_t k = 0; k < threads; ++k) {
+        Tiles::Thread& own = T.threads[k];
+        own.bed_head.assign(count, kNoCandidate);
+        own.bed_tail.assign(count, kNoCandidate);
+        own.bed_link.clear();
+        own.next = T.group[k];
+        own.bucketed = 0;
+        own.seen = own.seconds = 0.0;
+        own.failed = false;
+    }
+    for (std::size_t k = threads; k < T.threads.size(); ++k) T.threads[k].failed = false;
+    active_lanes_ = threads;
+    for (std::size_t l = 0; l < threads; ++l) {
+        lanes_[l].max_excursion = T.bound;
+        lanes_[l].overlap = 0.0;
+        lanes_[l].run_starts.clear();
+    }
     undoable_ = true;
     return true;
 }
@@ -733,44 +770,55 @@ std::size_t ContactScheduler::tile_of(std::uint32_t place) const {
     return above == 0 ? cuts.size() - 1 : above - 1;  // before the first cut: the last tile's
 }
 
+double ContactScheduler::fused_seconds() const {
+    double longest = 0.0;
+    for (const Tiles::Thread& own : tiles_.threads) longest = std::max(longest, own.seconds);
+    return longest;
+}
+
 bool ContactScheduler::after_chunk(ParticleArrays& s, std::size_t last, double excursion) {
     Tiles& T = tiles_;
-    if (!T.active || T.failed) return false;
-    T.seen = std::max(T.seen, excursion);
-    if (T.seen > T.bound) {  // the bound failed: the step's contacts run after the pass
-        T.failed = true;
+    if (!T.active) return false;
+    const auto thread = std::size_t(thread_id());
+    Tiles::Thread& own = T.threads[thread];
+    if (own.failed) return false;
+    own.seen = std::max(own.seen, excursion);
+    if (own.seen > T.bound) {  // the bound failed: the step's contacts run after the pass
+        own.failed = true;
         return false;
     }
     // The chunk's bed candidates, each onto its tile's list. They come in slot order, and
     // the slots nearly in the tiles' order: most are in the tile of the one before.
-    const std::vector<Candidate>& found = found_[0];
+    const std::vector<Candidate>& found = found_[thread];
     const std::size_t count = T.cuts.size();
-    T.bed_link.resize(found.size());
+    own.bed_link.resize(found.size());
     std::size_t t = count - 1;
-    for (; T.bucketed < found.size(); ++T.bucketed) {
-        const std::uint32_t place = broad_.place(found[T.bucketed].i);
+    for (; own.bucketed < found.size(); ++own.bucketed) {
+        const std::uint32_t place = broad_.place(found[own.bucketed].i);
         if (!(t + 1 < count && place >= T.cuts[t] && place < T.cuts[t + 1])) t = tile_of(place);
-        const auto k = std::uint32_t(T.bucketed);
-        T.bed_link[k] = kNoCandidate;
-        (T.bed_head[t] == kNoCandidate ? T.bed_head[t] : T.bed_link[T.bed_tail[t]]) = k;
-        T.bed_tail[t] = k;
+        const auto k = std::uint32_t(own.bucketed);
+        own.bed_link[k] = kNoCandidate;
+        (own.bed_head[t] == kNoCandidate ? own.bed_head[t] : own.bed_link[own.bed_tail[t]]) = k;
+        own.bed_tail[t] = k;
     }
-    if (T.next == T.run_order.size() || T.ready[T.run_order[T.next]] > last) return false;
+    const std::size_t end = T.group[thread + 1];
+    if (own.next == end || T.ready[T.run_order[own.next]] > last) return false;
     const auto t_start = Clock::now();
-    while (T.next < T.run_order.size() && T.ready[T.run_order[T.next]] <= last) {
-        run_tile(s, T.run_order[T.next++]);
-        if (lanes_[0].conflict) {
-            T.failed = true;
+    Lane& L = lanes_[thread];
+    while (own.next < end && T.ready[T.run_order[own.next]] <= last) {
+        run_tile(s, T.run_order[own.next++], L, own, scratch_[thread]);
+        if (L.conflict) {
+            own.failed = true;
             break;
         }
     }
-    pair_seconds_ += seconds_since(t_start);
+    own.seconds += seconds_since(t_start);
     return true;
 }
 
-void ContactScheduler::run_tile(ParticleArrays& s, std::size_t tile) {
+void ContactScheduler::run_tile(ParticleArrays& s, std::size_t tile, Lane& L, Tiles::Thread& own,
+                                Scratch& scratch) {
     Tiles& T = tiles_;
-    Lane& L = lanes_[0];
     const std::size_t count = T.cuts.size(), n = s.size();
     L.first_place = T.cuts[tile];
     L.last_place = T.cuts[(tile + 1) % count];
@@ -778,18 +826,21 @@ void ContactScheduler::run_tile(ParticleArrays& s, std::size_t tile) {
     L.initial.clear();
     L.heap.clear();
     L.initial_next = 0;
-    const std::vector<Candidate>& bed = found_[0];
-    for (std::uint32_t k = T.bed_head[tile]; k != kNoCandidate; k = T.bed_link[k]) {
-        L.initial.push_back(key_of(bed[k], std::uint32_t(L.pool.size())));
-        L.pool.push_back(bed[k]);
+    // The pass's bed candidates of the tile's particles: one thread's, or on a seam both.
+    for (std::size_t k = 0; k < active_lanes_; ++k) {
+        const Tiles::Thread& by = T.threads[k];
+        const std::vector<Candidate>& bed = found_[k];
+        for (std::uint32_t c = by.bed_head[tile]; c != kNoCandidate; c = by.bed_link[c]) {
+            L.initial.push_back(key_of(bed[c], std::uint32_t(L.pool.size())));
+            L.pool.push_back(bed[c]);
+        }
     }
     // The tile's pair candidates: the pass's sweep, over the tile's places only.
-    T.found.clear();
-    double overlap = counters_.max_overlap;
+    own.found.clear();
     const auto sweep = [&](std::size_t first, std::size_t last) {
         for (std::size_t c = first; c < last; c += kChunk)
-            overlap = std::max(overlap, sweep_places(s, c, std::min(last, c + kChunk), T.bound,
-                                                     scratch_[0], T.found));
+            L.overlap = std::max(L.overlap, sweep_places(s, c, std::min(last, c + kChunk), T.bound,
+                                                         scratch, own.found));
     };
     if (tile + 1 < count) {
         sweep(T.cuts[tile], T.cuts[tile + 1]);
@@ -797,8 +848,7 @@ void ContactScheduler::run_tile(ParticleArrays& s, std::size_t tile) {
         sweep(T.cuts[tile], n);
         sweep(0, T.cuts[0]);
     }
-    counters_.max_overlap = overlap;
-    for (const Candidate& c : T.found) {
+    for (const Candidate& c : own.found) {
         if (!in_lane(L, broad_.place(c.i)) || !in_lane(L, broad_.place(c.j))) {
             L.conflict = true;  // a pair across the cut: the bound was too small
             return;
@@ -807,7 +857,7 @@ void ContactScheduler::run_tile(ParticleArrays& s, std::size_t tile) {
         L.pool.push_back(c);
     }
     L.sort_initial();
-    T.run_starts.push_back(std::uint32_t(L.events.size()));
+    L.run_starts.push_back(std::uint32_t(L.events.size()));
     const std::size_t first_record = L.touched.size();
     run_lane(L, s);
     // While the tile's particles are in cache (the step's end at 10^6 wrote them back at
@@ -831,15 +881,27 @@ void ContactScheduler::write_back_records(Lane& L, ParticleArrays& s, std::size_
 bool ContactScheduler::finish_tiles(ParticleArrays& s, double pass_excursion,
                                     std::vector<Event>& events) {
     Tiles& T = tiles_;
-    Lane& L = lanes_[0];
     T.active = false;
-    bool apart = !T.failed && T.next == T.run_order.size() && pass_excursion <= T.bound &&
-                 !force_lane_fallback_;
-    apart = apart && stayed_apart(s, T.cuts.data(), T.cuts.size(),
-                                  std::max(L.max_excursion, pass_excursion));
+    const std::size_t threads = active_lanes_;
+    pair_seconds_ += fused_seconds();
+    // The seam tiles, in lane 0, now that every particle has moved.
+    Tiles::Thread& first = T.threads[0];
+    if (!T.failed())
+        for (std::size_t k = T.group[threads]; k < T.run_order.size() && !first.failed; ++k) {
+            run_tile(s, T.run_order[k], lanes_[0], first, scratch_[0]);
+            first.failed = lanes_[0].conflict;
+        }
+    bool apart = !T.failed() && pass_excursion <= T.bound && !force_lane_fallback_;
+    double excursion = pass_excursion;
+    for (std::size_t l = 0; l < threads; ++l) {
+        apart = apart && T.threads[l].next == T.group[l + 1];
+        excursion = std::max(excursion, lanes_[l].max_excursion);
+    }
+    apart = apart && stayed_apart(s, T.cuts.data(), T.cuts.size(), excursion);
     if (!apart) {
         ++fused_fallbacks_;
         undo_lanes(s);
+        active_lanes_ = 1;
         undoable_ = false;
         return false;
     }
@@ -849,29 +911,36 @@ bool ContactScheduler::finish_tiles(ParticleArrays& s, double pass_excursion,
     // the lanes' are. A run is not always sorted (a contact found after another can be
     // at the same r with a smaller key): merged by their heads, the runs give the order
     // of their running maxima, so each event is sorted by its run's largest key so far,
-    // and then by its place in the run. (A merge through a heap cost 2.5 % of the step at
-    // 10^6: its branches are coin tosses.)
-    std::vector<HeapKey>& keys = L.initial;  // the tiles' scratch, free now
+    // and then by its lane and place in the lane. (A merge through a heap cost 2.5 % of
+    // the step at 10^6: its branches are coin tosses.)
+    std::vector<HeapKey>& keys = lanes_[0].initial;  // the tiles' scratch, free now
     keys.clear();
-    T.run_starts.push_back(std::uint32_t(L.events.size()));
-    for (std::size_t r = 0; r + 1 < T.run_starts.size(); ++r)
-        for (std::size_t k = T.run_starts[r]; k < T.run_starts[r + 1]; ++k) {
-            const HeapKey& key = L.event_keys[k];
-            keys.push_back(k == T.run_starts[r] || key > keys.back() ? key : keys.back());
-            keys.back().slot = std::uint32_t(k);
-        }
+    for (std::size_t l = 0; l < threads; ++l) {
+        Lane& L = lanes_[l];
+        counters_.max_overlap = std::max(counters_.max_overlap, L.overlap);
+        L.run_starts.push_back(std::uint32_t(L.events.size()));
+        for (std::size_t r = 0; r + 1 < L.run_starts.size(); ++r)
+            for (std::size_t k = L.run_starts[r]; k < L.run_starts[r + 1]; ++k) {
+                const HeapKey& key = L.event_keys[k];
+                keys.push_back(k == L.run_starts[r] || key > keys.back() ? key : keys.back());
+                keys.back().slot = std::uint32_t(l << kLaneShift | k);
+            }
+    }
     sort_by_fraction(
-        keys, L.sorted, L.bucket_start, [](const HeapKey& k) { return k.r; },
+        keys, lanes_[0].sorted, lanes_[0].bucket_start, [](const HeapKey& k) { return k.r; },
         [](const HeapKey& a, const HeapKey& b) { return b > a || (!(a > b) && a.slot < b.slot); });
+    const auto event = [&](std::uint32_t slot) -> const Event& {
+        return lanes_[slot >> kLaneShift].events[slot & std::uint32_t(kIndexMask)];
+    };
     // The events left the cache during the pass: each is requested a few ahead.
     constexpr std::size_t ahead = 8;
     for (std::size_t k = 0; k < keys.size(); ++k) {
         if (k + ahead < keys.size()) {
-            const auto* e = reinterpret_cast<const char*>(&L.events[keys[k + ahead].slot]);
+            const auto* e = reinterpret_cast<const char*>(&event(keys[k + ahead].slot));
             prefetch(e);
             prefetch(e + sizeof(Event) - 1);
         }
-        events.push_back(L.events[keys[k].slot]);
+        events.push_back(event(keys[k].slot));
     }
     undoable_ = false;
     return true;
@@ -977,10 +1046,12 @@ void ContactScheduler::finish_step(ParticleArrays& s) {
     std::swap(s.v, s.v_end);
     if (written_back_) {  // fused tiles wrote their records back: only the records go
         written_back_ = false;
-        Lane& L = lanes_[0];
-        for (const std::uint32_t i : L.touched) path_of_[i] = -1;
-        L.touched.clear();
-        L.paths.clear();
+        for (std::size_t l = 0; l < active_lanes_; ++l) {
+            Lane& L = lanes_[l];
+            for (const std::uint32_t i : L.touched) path_of_[i] = -1;
+            L.touched.clear();
+            L.paths.clear();
+        }
         return;
     }
     const auto write_back = [&](Lane& L) {
@@ -1043,7 +1114,7 @@ void add_counters(ContactCounters& into, const ContactCounters& d) {
 void ContactScheduler::clear_step(std::size_t n) {
     if (path_of_.size() != n) path_of_.assign(n, -1);
     undoable_ = written_back_ = false;
-    tiles_.active = tiles_.failed = false;
+    tiles_.active = false;
     const auto threads = std::size_t(max_threads());
     if (found_.size() < threads) found_.resize(threads);
     if (scratch_.size() < threads) {

@@ -6,8 +6,8 @@
 // How particles move between contacts is in segment.hpp, what a contact does in
 // bed_rebound.hpp and collisions.hpp, and who can touch whom in broad_phase.hpp.
 // Where the contacts run is an optimisation that never changes a bit: after the whole
-// pass as one lane, in lanes on several threads, or on one thread at large N in tiles
-// fused into the integrator's pass (after_chunk).
+// pass as one lane, in lanes on several threads, or at large N in tiles fused into the
+// integrator's pass (after_chunk).
 #pragma once
 #include <algorithm>
 #include <cstdint>
@@ -58,18 +58,24 @@ class ContactScheduler {
     // paths resolve() builds first.
     double find_bed_candidates(ParticleArrays& s, std::size_t first, std::size_t last);
 
-    // Tile fusion (one thread, N >= kFuseMin): each tile's contacts run as soon as the
-    // integrator's pass has moved all of the tile's particles, while their lines are still
-    // in cache, instead of after the whole pass in time order across the domain (at 10^6
-    // a contact's two dozen lines were each a miss to memory). The tiles are lanes run one
-    // after another: resolve() checks that they stayed apart, as it checks the lanes, and
-    // undoes them and runs the step as one lane if not. Bitwise the same either way.
-    bool fusing() const { return tiles_.active && !tiles_.failed; }
-    // After the pass over the chunk ending at slot `last`, whose largest excursion was
-    // `excursion`: runs the tiles now ready. Returns whether any ran.
+    // Tile fusion (N >= kFuseMin): each tile's contacts run as soon as the integrator's
+    // pass has moved all of the tile's particles, while their lines are still in cache,
+    // instead of after the whole pass in time order across the domain (at 10^6 a
+    // contact's two dozen lines were each a miss to memory). The tiles are lanes, run one
+    // after another in each thread's part of the pass: resolve() checks that they stayed
+    // apart, as it checks the lanes, and undoes them and runs the step's contacts after the
+    // pass if not. Bitwise the same either way, on any thread count.
+    bool fusing() const { return tiles_.active && !tiles_.failed(); }
+    // After the calling thread's pass over the chunk ending at slot `last`, whose largest
+    // excursion was `excursion`: runs its tiles now ready. Returns whether any ran.
     bool after_chunk(ParticleArrays& s, std::size_t last, double excursion);
     // The pass met a non-finite state: the step's contacts run after it, as one lane.
-    void abandon_fusion() { tiles_.failed = tiles_.active; }
+    void abandon_fusion() {
+        if (tiles_.active) tiles_.threads[std::size_t(thread_id())].failed = true;
+    }
+    // The wall time of the tiles in the pass (its slowest thread's), which is not the
+    // integrator's.
+    double fused_seconds() const;
 
     // Resolves the contacts of the step [t, t + dt] and writes the final state into
     // (x, y, u, v); x is left unwrapped for the boundary stage. max_excursion: the largest
@@ -190,8 +196,10 @@ class ContactScheduler {
         std::vector<Event> events;
         std::vector<HeapKey> event_keys;  // the candidate each event came from
         std::vector<Saved> saved;
-        std::vector<EndState> saved_end;  // touched[k]'s, for the records written back
-        ContactCounters counters;         // this step's, added to the scheduler's at the end
+        std::vector<EndState> saved_end;        // touched[k]'s, for the records written back
+        std::vector<std::uint32_t> run_starts;  // tiles: where each tile's events begin
+        double overlap = 0.0;                   // tiles: the sweep's largest start overlap
+        ContactCounters counters;               // this step's, added to the scheduler's at the end
         double max_excursion = 0.0;
         std::uint64_t processed = 0;
         std::uint32_t first_place = 0, last_place = 0;  // sorted places [first, last), circular
@@ -213,6 +221,35 @@ class ContactScheduler {
         return lanes_[std::size_t(code >> kLaneShift)].paths[std::size_t(code & kIndexMask)];
     }
 
+    // Tile fusion's state for the step: tile t is the sorted places [cuts[t], cuts[t + 1])
+    // (the last wraps around to cuts[0]), its particles in the slots [begin[t], ready[t]).
+    // A tile whose slots lie in one thread's part of the pass is that thread's, and runs in
+    // its lane once the thread's pass has reached ready[t]; the others, on the seams
+    // between the threads' parts, run in lane 0 after the pass.
+    struct Tiles {
+        std::vector<std::uint32_t> cuts, begin, ready, owner;
+        // Each thread's tiles by readiness, thread after thread, then the seam tiles:
+        // thread t's are run_order[group[t], group[t + 1]).
+        std::vector<std::uint32_t> run_order;
+        std::vector<std::size_t> group;
+        struct Thread {
+            // Its pass's bed candidates (found_[thread]) listed per tile: heads and links.
+            std::vector<std::uint32_t> bed_head, bed_tail, bed_link;
+            std::vector<Candidate> found;  // a tile's pair candidates
+            std::size_t next = 0, bucketed = 0;
+            double seen = 0;     // the largest excursion of its pass so far
+            double seconds = 0;  // spent in its tiles
+            bool failed = false;
+        };
+        std::vector<Thread> threads;
+        double bound = 0;  // the excursions assumed
+        bool active = false;
+        bool failed() const {
+            for (const Thread& t : threads)
+                if (t.failed) return true;
+            return false;
+        }
+    };
     Segment chord(const ParticleArrays& s, std::uint32_t i) const;
     Segment path(const ParticleArrays& s, std::uint32_t i) const {
         const std::int32_t p = path_of_[i];
@@ -287,7 +324,8 @@ class ContactScheduler {
     // contacts, and at resolve() the tiles' events merged into one order.
     bool cut_tiles(const ParticleArrays& s);
     std::size_t tile_of(std::uint32_t place) const;
-    void run_tile(ParticleArrays& s, std::size_t tile);
+    void run_tile(ParticleArrays& s, std::size_t tile, Lane& L, Tiles::Thread& own,
+                  Scratch& scratch);
     bool finish_tiles(ParticleArrays& s, double pass_excursion, std::vector<Event>& events);
     // The end states of lane L's records from `first` on, written into the end arrays
     // (which finish_step makes the state); the records stay until then.
@@ -327,19 +365,6 @@ class ContactScheduler {
     // fields are saved before its first contact, and a lane's neighbours are checked.
     bool undoable_ = false;
     bool written_back_ = false;  // lane 0's records are in the end arrays already (tiles)
-    // Tile fusion's state for the step: tile t is the sorted places [cuts[t], cuts[t + 1])
-    // (the last wraps around to cuts[0]); it is ready once the pass has reached slot
-    // ready[t], the end of its particles' slots. Tiles run in order of readiness.
-    struct Tiles {
-        std::vector<std::uint32_t> cuts, ready, run_order;
-        // The pass's bed candidates (found_[0]) listed per tile: heads, and links.
-        std::vector<std::uint32_t> bed_head, bed_tail, bed_link;
-        std::vector<std::uint32_t> run_starts;  // where each run tile's events begin
-        std::vector<Candidate> found;           // a tile's pair candidates
-        std::size_t next = 0, bucketed = 0;
-        double bound = 0, seen = 0;  // the excursions assumed, and those of the pass so far
-        bool active = false, failed = false;
-    };
     Tiles tiles_;
     bool fusion_enabled_ = true;
     std::size_t tile_places_ = kTilePlaces, fuse_min_ = kFuseMin;

@@ -122,7 +122,8 @@ double Engine::integrate(double t, Clock::time_point start) {
     // On one thread each chunk starts when the last ended: two clock reads a chunk, as many
     // as the two stages took apart (at 8 particles a step, each read shows).
     const bool fused = scheduler_.fusing();
-    const bool serial = n < kParallelMin || fused;
+    const bool fused_serial = fused && max_threads() == 1;
+    const bool serial = n < kParallelMin || fused_serial;
     Clock::time_point serial_clock = start;
     std::atomic<std::size_t> lost{0};
     const auto chunk = [&](std::size_t first, std::size_t last) {
@@ -133,34 +134,40 @@ double Engine::integrate(double t, Clock::time_point start) {
         ThreadSeconds& ts = pass_seconds_[std::size_t(thread_id())];
         ts.integrator += std::chrono::duration<double>(integrated - begin).count();
         double worst = 0.0;
-        if (bad > 0)  // diverged: no contacts are sought from such states
+        if (bad > 0) {  // diverged: no contacts are sought from such states
             lost += bad;
-        else
+            if (fused) scheduler_.abandon_fusion();
+        } else
             worst = scheduler_.find_bed_candidates(state_, first, last);
         const auto done = Clock::now();
         ts.bed += std::chrono::duration<double>(done - integrated).count();
         if (serial) serial_clock = done;
         return worst;
     };
+    // Tile fusion (scheduler.hpp): after each chunk, the contacts of the tiles whose
+    // particles have all been moved, while they are in cache.
     double excursion = 0.0;
-    if (fused) {
-        // Tile fusion (scheduler.hpp): after each chunk, the contacts of the tiles whose
-        // particles have all been moved, while they are in cache.
+    if (fused_serial) {
         for (std::size_t c = 0, count = chunks(n); c < count; ++c) {
             const std::size_t first = c * kChunk, last = std::min(n, first + kChunk);
             const double worst = chunk(first, last);
             excursion = std::max(excursion, worst);
-            if (lost > 0) scheduler_.abandon_fusion();
             if (scheduler_.after_chunk(state_, last, worst)) serial_clock = Clock::now();
         }
     } else {
-        excursion = max_over_chunks(n, 0.0, chunk);
+        excursion = max_over_chunks(n, 0.0, [&](std::size_t first, std::size_t last) {
+            const double worst = chunk(first, last);
+            if (fused) scheduler_.after_chunk(state_, last, worst);
+            return worst;
+        });
     }
     double integrator = 0, bed = 0;
     for (const ThreadSeconds& ts : pass_seconds_) integrator += ts.integrator, bed += ts.bed;
     if (!serial) {
-        // The pass's wall time, split between the two stages as their thread times are.
-        const double wall = seconds_since(start);
+        // The pass's wall time (its fused tiles' aside), split between the two stages as
+        // their thread times are.
+        const double wall =
+            std::max(0.0, seconds_since(start) - (fused ? scheduler_.fused_seconds() : 0.0));
         const double bed_share = integrator + bed > 0 ? bed / (integrator + bed) : 0.0;
         integrator = wall * (1.0 - bed_share);
         bed = wall * bed_share;

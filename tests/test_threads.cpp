@@ -235,6 +235,27 @@ TEST_P(Threads, TilesFusedIntoThePassGiveTheOneLaneBits) {
     }
 }
 
+// On two threads each thread runs the tiles inside its part of the pass in its own lane,
+// and the tiles on the seam run after the pass: the one thread's bits.
+TEST_P(Threads, TilesFusedOnTwoThreadsGiveTheOneLaneBits) {
+    const Case c = GetParam();
+    const Result one = run(c, 1), fused = run(c, 2, false, 16, 1024);
+    expect_same(c, one, fused, "one lane vs fused on 2 threads");
+#ifdef _OPENMP
+    std::printf("fused on 2 threads: %llu of %d steps, %llu more undone, %llu in lanes\n",
+                static_cast<unsigned long long>(fused.fused_steps), c.steps,
+                static_cast<unsigned long long>(fused.fused_fallbacks),
+                static_cast<unsigned long long>(fused.lane_steps));
+    if (!c.dense) {
+        EXPECT_EQ(fused.fused_steps + fused.fused_fallbacks, std::uint64_t(c.steps - 1));
+        EXPECT_LE(fused.fused_fallbacks, std::uint64_t(c.steps / 10));
+    }
+#endif
+    const Result forced = run(c, 2, true, 16, 1024);
+    expect_same(c, one, forced, "one lane vs fused on 2 threads and undone");
+    EXPECT_EQ(forced.fused_steps, 0u);
+}
+
 // Fused tiles undone at the end of the pass (as when they did not stay apart) and run
 // again after it: the same bits.
 TEST_P(Threads, FusedTilesUndoneGiveTheOneLaneBits) {
