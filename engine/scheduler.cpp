@@ -683,7 +683,7 @@ bool ContactScheduler::cut_tiles(const ParticleArrays& s) {
     const std::size_t n = s.size(), threads = std::size_t(max_threads());
     if (!fusion_enabled_ || n < fuse_min_ || !pairs_on_ || dense_mode_ || broad_.all_pairs() ||
         broad_.size() != n || !(last_pass_excursion_ > 0.0) || threads > 32 ||
-        (threads > 1 && n < kParallelMin))
+        n < kParallelMin)  // (below it the pass is not split into threads' parts)
         return false;
     Tiles& T = tiles_;
     T.bound = kTileBoundMargin * last_pass_excursion_;
@@ -776,16 +776,16 @@ double ContactScheduler::fused_seconds() const {
     return longest;
 }
 
-bool ContactScheduler::after_chunk(ParticleArrays& s, std::size_t last, double excursion) {
+void ContactScheduler::after_chunk(ParticleArrays& s, std::size_t last, double excursion) {
     Tiles& T = tiles_;
-    if (!T.active) return false;
+    if (!T.active) return;
     const auto thread = std::size_t(thread_id());
     Tiles::Thread& own = T.threads[thread];
-    if (own.failed) return false;
+    if (own.failed) return;
     own.seen = std::max(own.seen, excursion);
     if (own.seen > T.bound) {  // the bound failed: the step's contacts run after the pass
         own.failed = true;
-        return false;
+        return;
     }
     // The chunk's bed candidates, each onto its tile's list. They come in slot order, and
     // the slots nearly in the tiles' order: most are in the tile of the one before.
@@ -802,7 +802,7 @@ bool ContactScheduler::after_chunk(ParticleArrays& s, std::size_t last, double e
         own.bed_tail[t] = k;
     }
     const std::size_t end = T.group[thread + 1];
-    if (own.next == end || T.ready[T.run_order[own.next]] > last) return false;
+    if (own.next == end || T.ready[T.run_order[own.next]] > last) return;
     const auto t_start = Clock::now();
     Lane& L = lanes_[thread];
     while (own.next < end && T.ready[T.run_order[own.next]] <= last) {
@@ -813,7 +813,6 @@ bool ContactScheduler::after_chunk(ParticleArrays& s, std::size_t last, double e
         }
     }
     own.seconds += seconds_since(t_start);
-    return true;
 }
 
 void ContactScheduler::run_tile(ParticleArrays& s, std::size_t tile, Lane& L, Tiles::Thread& own,
@@ -862,15 +861,29 @@ void ContactScheduler::run_tile(ParticleArrays& s, std::size_t tile, Lane& L, Ti
     run_lane(L, s);
     // While the tile's particles are in cache (the step's end at 10^6 wrote them back at
     // random from memory). Their records stay, for the check of the cuts.
-    if (!L.conflict) write_back_records(L, s, first_record);
+    if (!L.conflict) write_back_records(L, s, first_record, true);
 }
 
-void ContactScheduler::write_back_records(Lane& L, ParticleArrays& s, std::size_t first) {
-    for (std::size_t k = first; k < L.touched.size(); ++k) {
+void ContactScheduler::write_back_records(Lane& L, ParticleArrays& s, std::size_t first,
+                                          bool keep_records) {
+    // Record k is touched[k]'s (touch() appends both). The particles are scattered, in the
+    // order of their first contact: their lines are requested a few ahead.
+    const std::size_t count = L.touched.size();
+    for (std::size_t k = first; k < count; ++k) {
+        if (k + kPrefetchAhead < count) {
+            const std::uint32_t ahead = L.touched[k + kPrefetchAhead];
+            for (const std::vector<double>* a : {&s.x_end, &s.y_end, &s.u_end, &s.v_end})
+                prefetch(a->data() + ahead);
+            prefetch(&s.resting[ahead]);
+            prefetch(&path_of_[ahead]);
+        }
         const std::uint32_t i = L.touched[k];
         const Segment& sg = L.paths[k].seg;
         const Vec2 p = sg.position(1.0), vel = sg.velocity(1.0);
-        L.saved_end.push_back(EndState{s.x_end[i], s.y_end[i], s.u_end[i], s.v_end[i]});
+        if (keep_records)  // the state replaced, for the undo
+            L.saved_end.push_back(EndState{s.x_end[i], s.y_end[i], s.u_end[i], s.v_end[i]});
+        else
+            path_of_[i] = -1;
         s.x_end[i] = p.x();
         s.y_end[i] = p.y();
         s.u_end[i] = s.resting[i] ? 0.0 : vel.x();
@@ -1039,55 +1052,31 @@ void ContactScheduler::run_lane(Lane& L, ParticleArrays& s) {
 }
 
 void ContactScheduler::finish_step(ParticleArrays& s) {
+    if (!written_back_) {  // (fused tiles wrote theirs in the pass)
+        if (active_lanes_ == 1) {
+            // No parallel region, not even with an `if` clause: a team of one still costs
+            // microseconds, which the table-1 group run (8 particles) paid at every step.
+            write_back_records(lanes_[0], s, 0, false);
+        } else {
+            // Each lane's particles are its own: each lane's thread writes them back.
+#pragma omp parallel for schedule(static, 1) num_threads(int(active_lanes_))
+            for (std::ptrdiff_t l = 0; l < std::ptrdiff_t(active_lanes_); ++l)
+                write_back_records(lanes_[std::size_t(l)], s, 0, false);
+        }
+    }
     // Untouched particles end where the integrator put them: take the end arrays whole.
     std::swap(s.x, s.x_end);
     std::swap(s.y, s.y_end);
     std::swap(s.u, s.u_end);
     std::swap(s.v, s.v_end);
-    if (written_back_) {  // fused tiles wrote their records back: only the records go
-        written_back_ = false;
-        for (std::size_t l = 0; l < active_lanes_; ++l) {
-            Lane& L = lanes_[l];
+    for (std::size_t l = 0; l < active_lanes_; ++l) {
+        Lane& L = lanes_[l];
+        if (written_back_)
             for (const std::uint32_t i : L.touched) path_of_[i] = -1;
-            L.touched.clear();
-            L.paths.clear();
-        }
-        return;
-    }
-    const auto write_back = [&](Lane& L) {
-        // Record k is touched[k]'s (touch() appends both). The particles are scattered,
-        // in the order of their first contact: their lines are requested a few ahead.
-        const std::size_t count = L.touched.size();
-        for (std::size_t k = 0; k < count; ++k) {
-            if (k + kPrefetchAhead < count) {
-                const std::uint32_t ahead = L.touched[k + kPrefetchAhead];
-                for (const std::vector<double>* a : {&s.x, &s.y, &s.u, &s.v})
-                    prefetch(a->data() + ahead);
-                prefetch(&s.resting[ahead]);
-                prefetch(&path_of_[ahead]);
-            }
-            const std::uint32_t i = L.touched[k];
-            const Segment& sg = L.paths[k].seg;
-            const Vec2 p = sg.position(1.0), vel = sg.velocity(1.0);
-            s.x[i] = p.x();
-            s.y[i] = p.y();
-            s.u[i] = s.resting[i] ? 0.0 : vel.x();
-            s.v[i] = s.resting[i] ? 0.0 : vel.y();
-            path_of_[i] = -1;
-        }
         L.touched.clear();
         L.paths.clear();
-    };
-    if (active_lanes_ == 1) {
-        // No parallel region, not even with an `if` clause: a team of one still costs
-        // microseconds, which the table-1 group run (8 particles) paid at every step.
-        write_back(lanes_[0]);
-        return;
     }
-    // Each lane's particles are its own: each lane's thread writes them back.
-#pragma omp parallel for schedule(static, 1) num_threads(int(active_lanes_))
-    for (std::ptrdiff_t l = 0; l < std::ptrdiff_t(active_lanes_); ++l)
-        write_back(lanes_[std::size_t(l)]);
+    written_back_ = false;
 }
 
 void ContactScheduler::leave_patches(ParticleArrays& s, std::size_t first, std::size_t last) const {

@@ -48,8 +48,8 @@ class ContactScheduler {
     void set_dynamics(const Dynamics& dynamics) { dynamics_ = &dynamics; }
 
     // Start of a step [t, t + dt]: empties the step's working sets, sorts the broad phase,
-    // relaunches resting particles (spec 1.6 step 5) and, on one thread at large N, cuts
-    // the sorted order into tiles whose contacts run during the integrator's pass.
+    // relaunches resting particles (spec 1.6 step 5) and, at large N, cuts the sorted order
+    // into tiles whose contacts run during the integrator's pass.
     void begin_step(ParticleArrays& s, double t, double dt, std::vector<Event>& events);
 
     // After the integrator, for the particles [first, last) (the engine's pass over each
@@ -67,8 +67,8 @@ class ContactScheduler {
     // pass if not. Bitwise the same either way, on any thread count.
     bool fusing() const { return tiles_.active && !tiles_.failed(); }
     // After the calling thread's pass over the chunk ending at slot `last`, whose largest
-    // excursion was `excursion`: runs its tiles now ready. Returns whether any ran.
-    bool after_chunk(ParticleArrays& s, std::size_t last, double excursion);
+    // excursion was `excursion`: runs its tiles now ready.
+    void after_chunk(ParticleArrays& s, std::size_t last, double excursion);
     // The pass met a non-finite state: the step's contacts run after it, as one lane.
     void abandon_fusion() {
         if (tiles_.active) tiles_.threads[std::size_t(thread_id())].failed = true;
@@ -328,8 +328,10 @@ class ContactScheduler {
                   Scratch& scratch);
     bool finish_tiles(ParticleArrays& s, double pass_excursion, std::vector<Event>& events);
     // The end states of lane L's records from `first` on, written into the end arrays
-    // (which finish_step makes the state); the records stay until then.
-    void write_back_records(Lane& L, ParticleArrays& s, std::size_t first);
+    // (which finish_step makes the state). A fused tile keeps its records (the cuts are
+    // checked on them) and the states they replaced (for the undo); the step's end drops
+    // them.
+    void write_back_records(Lane& L, ParticleArrays& s, std::size_t first, bool keep_records);
     // The contacts after the whole pass: in lanes on several threads, else as one lane.
     void run_contacts(ParticleArrays& s, std::vector<Event>& events);
     void finish_step(ParticleArrays& s);

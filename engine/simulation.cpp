@@ -121,9 +121,8 @@ double Engine::integrate(double t, Clock::time_point start) {
     for (ThreadSeconds& ts : pass_seconds_) ts = ThreadSeconds{};
     // On one thread each chunk starts when the last ended: two clock reads a chunk, as many
     // as the two stages took apart (at 8 particles a step, each read shows).
+    const bool serial = n < kParallelMin;
     const bool fused = scheduler_.fusing();
-    const bool fused_serial = fused && max_threads() == 1;
-    const bool serial = n < kParallelMin || fused_serial;
     Clock::time_point serial_clock = start;
     std::atomic<std::size_t> lost{0};
     const auto chunk = [&](std::size_t first, std::size_t last) {
@@ -146,21 +145,11 @@ double Engine::integrate(double t, Clock::time_point start) {
     };
     // Tile fusion (scheduler.hpp): after each chunk, the contacts of the tiles whose
     // particles have all been moved, while they are in cache.
-    double excursion = 0.0;
-    if (fused_serial) {
-        for (std::size_t c = 0, count = chunks(n); c < count; ++c) {
-            const std::size_t first = c * kChunk, last = std::min(n, first + kChunk);
-            const double worst = chunk(first, last);
-            excursion = std::max(excursion, worst);
-            if (scheduler_.after_chunk(state_, last, worst)) serial_clock = Clock::now();
-        }
-    } else {
-        excursion = max_over_chunks(n, 0.0, [&](std::size_t first, std::size_t last) {
-            const double worst = chunk(first, last);
-            if (fused) scheduler_.after_chunk(state_, last, worst);
-            return worst;
-        });
-    }
+    const double excursion = max_over_chunks(n, 0.0, [&](std::size_t first, std::size_t last) {
+        const double worst = chunk(first, last);
+        if (fused) scheduler_.after_chunk(state_, last, worst);
+        return worst;
+    });
     double integrator = 0, bed = 0;
     for (const ThreadSeconds& ts : pass_seconds_) integrator += ts.integrator, bed += ts.bed;
     if (!serial) {
