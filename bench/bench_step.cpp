@@ -432,7 +432,11 @@ void InterleavedRatios(benchmark::State& state) {
                                      e.contacts().pair_seconds(), e.times().statistics};
     };
     std::array<double, 4> stage_seconds[kModes] = {};
+    // Each iteration's own ratios, for their medians: a core slowed by the machine for a
+    // few blocks moves the ratio of the sums, and moves the median far less.
+    std::vector<double> two_to_one, bare_two_to_one;
     for (auto _ : state) {
+        double block_seconds[kModes] = {0, 0, 0, 0};
         for (int mode = 0; mode < kModes; ++mode) {
             const Threads scope(mode >= 2 ? two : 1);
             const std::array<double, 4> before = stages();
@@ -449,11 +453,19 @@ void InterleavedRatios(benchmark::State& state) {
                 benchmark::DoNotOptimize(bare.x_end.data());
                 benchmark::ClobberMemory();
             }
-            seconds[mode] += seconds_since(t0);
+            block_seconds[mode] = seconds_since(t0);
+            seconds[mode] += block_seconds[mode];
             const std::array<double, 4> after = stages();
             for (std::size_t k = 0; k < 4; ++k) stage_seconds[mode][k] += after[k] - before[k];
         }
+        two_to_one.push_back(block_seconds[1] / block_seconds[2]);
+        bare_two_to_one.push_back(block_seconds[0] / block_seconds[3]);
     }
+    const auto median = [](std::vector<double> v) {
+        std::sort(v.begin(), v.end());
+        const std::size_t m = v.size() / 2;
+        return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+    };
     const double steps = double(state.iterations()) * kInterleavedBlock * n;
     common_counters(state, n, e.dt());
     state.counters["two_threads"] = two;  // not "threads": the row is one benchmark
@@ -466,6 +478,8 @@ void InterleavedRatios(benchmark::State& state) {
     // when the cores run at different speeds (they do, at times), this says so.
     state.counters["bare_two_threads_per_s"] = steps / seconds[3];
     state.counters["bare_two_threads_to_one"] = seconds[0] / seconds[3];
+    state.counters["two_threads_to_one_median"] = median(two_to_one);
+    state.counters["bare_two_threads_to_one_median"] = median(bare_two_to_one);
     // Per stage: its share of the one-thread step, and its own two-thread speed-up.
     const char* names[4] = {"kernel", "bed", "pairs", "statistics"};
     for (std::size_t k = 0; k < 4; ++k) {

@@ -16,7 +16,7 @@ inline constexpr const char* kEventKindNames =
 struct Event {
     double t;
     EventKind kind;
-    std::int32_t i, j;  // j = -1 except for collisions
+    std::int32_t i, j;  // particle numbers; j = -1 except for collisions
     double x, y;        // contact point (collisions: midpoint of the centres), x unwrapped
     double alpha = 0;   // bed impacts: the virtual rebound angle
     double u_out = 0, v_out = 0;  // bed impacts: the outgoing velocity
@@ -25,6 +25,9 @@ struct Event {
     double energy_change = 0;
     double momentum_error = 0;
     bool elastic_fallback = false;
+    // Where i and j are stored this step (i and j are their numbers): the statistics'
+    // per-particle records are kept by slot.
+    std::int32_t slot_i = -1, slot_j = -1;
 };
 
 }  // namespace bedload

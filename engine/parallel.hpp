@@ -62,6 +62,15 @@ inline std::size_t first_chunk(std::size_t t, std::size_t threads, std::size_t n
     return c;
 }
 
+// How a pass's chunks are shared among the threads.
+// - contiguous: each thread takes its fixed share (first_chunk), and so keeps its
+//   particles from one stage to the next (fused tiles rely on it: whose a tile is).
+// - balanced: the threads take the chunks one at a time as they finish, so that a core
+//   the machine slows takes fewer. For passes whose result does not depend on which
+//   thread ran a chunk: exact reductions, per-chunk sums, per-thread lists whose merge
+//   sorts by a total order.
+enum class Share { contiguous, balanced };
+
 // Runs body(first, last) over the fixed chunks of [0, n), on the threads when n is
 // large. Small systems never enter a parallel region (forking a team of one still costs
 // microseconds).
@@ -88,7 +97,7 @@ class ChunkErrors {
 };
 
 template <class Body>
-void for_chunks(std::size_t n, Body&& body) {
+void for_chunks(std::size_t n, Body&& body, Share share = Share::contiguous) {
     const auto count = std::ptrdiff_t(chunks(n));
     if (n < kParallelMin) {
         for (std::ptrdiff_t c = 0; c < count; ++c)
@@ -96,6 +105,15 @@ void for_chunks(std::size_t n, Body&& body) {
         return;
     }
     ChunkErrors errors;
+    if (share == Share::balanced) {
+#pragma omp parallel for schedule(dynamic, 1)
+        for (std::ptrdiff_t c = 0; c < count; ++c)
+            errors.run(c, [&] {
+                body(std::size_t(c) * kChunk, std::min(n, std::size_t(c + 1) * kChunk));
+            });
+        errors.rethrow();
+        return;
+    }
 #pragma omp parallel
     {
         const auto t = std::size_t(thread_id()), threads = std::size_t(team_size());
@@ -106,10 +124,30 @@ void for_chunks(std::size_t n, Body&& body) {
     errors.rethrow();
 }
 
+// Runs body(first, last) once on each thread, over the particles its chunks cover in
+// for_chunks: [0, n) once when n is small. For work that is not split by chunk (a pass
+// over a step's events, each handled by the thread that owns its particle).
+template <class Body>
+void for_thread_shares(std::size_t n, Body&& body) {
+    if (n < kParallelMin) {
+        body(std::size_t(0), n);
+        return;
+    }
+    ChunkErrors errors;
+#pragma omp parallel
+    {
+        const auto t = std::size_t(thread_id()), threads = std::size_t(team_size());
+        const std::size_t first = std::min(n, first_chunk(t, threads, n) * kChunk);
+        const std::size_t last = std::min(n, first_chunk(t + 1, threads, n) * kChunk);
+        errors.run(std::ptrdiff_t(t), [&] { body(first, last); });
+    }
+    errors.rethrow();
+}
+
 // The largest body(first, last) over the chunks; max is exact, so the result does not
 // depend on the thread split.
 template <class Body>
-double max_over_chunks(std::size_t n, double init, Body&& body) {
+double max_over_chunks(std::size_t n, double init, Body&& body, Share share = Share::contiguous) {
     const auto count = std::ptrdiff_t(chunks(n));
     double best = init;
     if (n < kParallelMin) {
@@ -119,6 +157,16 @@ double max_over_chunks(std::size_t n, double init, Body&& body) {
         return best;
     }
     ChunkErrors errors;
+    if (share == Share::balanced) {
+#pragma omp parallel for schedule(dynamic, 1) reduction(max : best)
+        for (std::ptrdiff_t c = 0; c < count; ++c)
+            errors.run(c, [&] {
+                best = std::max(
+                    best, body(std::size_t(c) * kChunk, std::min(n, std::size_t(c + 1) * kChunk)));
+            });
+        errors.rethrow();
+        return best;
+    }
 #pragma omp parallel reduction(max : best)
     {
         const auto t = std::size_t(thread_id()), threads = std::size_t(team_size());

@@ -181,7 +181,13 @@ void ContactScheduler::begin_step(ParticleArrays& s, double t, double dt,
         s.v[i] = v_pick;
         s.patch_active[i] = 0;
         ++counters_.relaunches;
-        events.push_back(Event{t, EventKind::relaunch, std::int32_t(i), -1, s.x[i], y_pick});
+        events.push_back(Event{.t = t,
+                               .kind = EventKind::relaunch,
+                               .i = std::int32_t(s.id(i)),
+                               .j = -1,
+                               .x = s.x[i],
+                               .y = y_pick,
+                               .slot_i = std::int32_t(i)});
     }
     bed_seconds_ += seconds_since(t_start);
     t_start = Clock::now();
@@ -339,16 +345,27 @@ void ContactScheduler::apply_bed(Lane& L, ParticleArrays& s, const Candidate& c,
     const double t = t0_ + c.r * dt_;
     ++L.counters.bed_impacts;
     if (bed_.model == BedModel::sequence) ++s.contact[i].patch_count;  // next angle of the sequence
-    Event ev{t, EventKind::bed_impact, std::int32_t(i), -1, c.bed.position.x(), c.bed.position.y()};
-    ev.alpha = c.bed.virtual_rebound_angle;
-    ev.u_out = v_out.x();
-    ev.v_out = v_out.y();
+    Event ev{.t = t,
+             .kind = EventKind::bed_impact,
+             .i = std::int32_t(c.number_i),
+             .j = -1,
+             .x = c.bed.position.x(),
+             .y = c.bed.position.y(),
+             .alpha = c.bed.virtual_rebound_angle,
+             .u_out = v_out.x(),
+             .v_out = v_out.y(),
+             .slot_i = std::int32_t(i)};
     L.emit(ev, key);
     if (bed_.stopping && saltation_stops(v_out, bed_.stop_speed)) {
         ++L.counters.stops;
-        L.emit(
-            Event{t, EventKind::stop, std::int32_t(i), -1, c.bed.position.x(), c.bed.position.y()},
-            key);
+        L.emit(Event{.t = t,
+                     .kind = EventKind::stop,
+                     .i = ev.i,
+                     .j = -1,
+                     .x = ev.x,
+                     .y = ev.y,
+                     .slot_i = ev.slot_i},
+               key);
         s.resting[i] = 1;
         replace_path(L, s, i, Segment::straight(c.bed.position, Vec2::Zero(), c.r, dt_));
     } else {
@@ -384,8 +401,14 @@ void ContactScheduler::apply_pair(Lane& L, ParticleArrays& s, const Candidate& c
     const PairResponse out = collide(pair_, vi, vj, normal);
 
     const double m = physics_.mass;
-    Event ev{t0_ + c.r * dt_, EventKind::particle_collision, std::int32_t(i),
-             std::int32_t(j), 0.5 * (pi.x() + pj_image.x()), 0.5 * (pi.y() + pj_image.y())};
+    Event ev{.t = t0_ + c.r * dt_,
+             .kind = EventKind::particle_collision,
+             .i = std::int32_t(c.number_i),
+             .j = std::int32_t(c.number_j),
+             .x = 0.5 * (pi.x() + pj_image.x()),
+             .y = 0.5 * (pi.y() + pj_image.y()),
+             .slot_i = std::int32_t(i),
+             .slot_j = std::int32_t(j)};
     const Vec2 p_before = m * (vi + vj), p_after = m * (out.v1 + out.v2);
     const double scale = m * (vi.norm() + vj.norm());
     ev.momentum_error = scale > 0 ? (p_after - p_before).norm() / scale : 0.0;
@@ -462,11 +485,13 @@ void ContactScheduler::find_pair_candidates(const ParticleArrays& s) {
     if (!pairs_on_) return;
     // The residual overlap left by the previous step (a check, spec 3) is measured on
     // the same sweep, at the start positions.
-    counters_.max_overlap =
-        max_over_chunks(s.size(), counters_.max_overlap, [&](std::size_t first, std::size_t last) {
+    counters_.max_overlap = max_over_chunks(
+        s.size(), counters_.max_overlap,
+        [&](std::size_t first, std::size_t last) {
             return sweep_places(s, first, last, max_excursion_, scratch_[std::size_t(thread_id())],
                                 found_[std::size_t(thread_id())]);
-        });
+        },
+        Share::balanced);
 }
 
 double ContactScheduler::sweep_places(const ParticleArrays& s, std::size_t first, std::size_t last,

@@ -101,11 +101,6 @@ void Engine::step(std::uint64_t step_index, bool counting) {
 
     t0 = Clock::now();
     stats_.on_events(events_, state_, counting);
-    if (storage_sorts_ > 0)  // the events named particles by slot: name them by number
-        for (Event& ev : events_) {
-            ev.i = std::int32_t(state_.id(std::size_t(ev.i)));
-            if (ev.j >= 0) ev.j = std::int32_t(state_.id(std::size_t(ev.j)));
-        }
     end_of_step(counting);  // the bed patches left, boundaries, statistics of the state
     times_.statistics += seconds_since(t0);
     if (nan_count_ > 0) diverged(t + dt_);
@@ -145,11 +140,14 @@ double Engine::integrate(double t, Clock::time_point start) {
     };
     // Tile fusion (scheduler.hpp): after each chunk, the contacts of the tiles whose
     // particles have all been moved, while they are in cache.
-    const double excursion = max_over_chunks(n, 0.0, [&](std::size_t first, std::size_t last) {
-        const double worst = chunk(first, last);
-        if (fused) scheduler_.after_chunk(state_, last, worst);
-        return worst;
-    });
+    const double excursion = max_over_chunks(
+        n, 0.0,
+        [&](std::size_t first, std::size_t last) {
+            const double worst = chunk(first, last);
+            if (fused) scheduler_.after_chunk(state_, last, worst);
+            return worst;
+        },
+        fused ? Share::contiguous : Share::balanced);
     double integrator = 0, bed = 0;
     for (const ThreadSeconds& ts : pass_seconds_) integrator += ts.integrator, bed += ts.bed;
     if (!serial) {
@@ -176,11 +174,14 @@ void Engine::end_of_step(bool counting) {
     const std::size_t n = state_.size();
     stats_.begin_sample(n, counting);
     std::atomic<std::size_t> bad{0};
-    for_chunks(n, [&](std::size_t first, std::size_t last) {
-        scheduler_.leave_patches(state_, first, last);  // bed (spec 1.3)
-        bad += apply_boundaries(first, last);           // periodic x (spec 1.5)
-        stats_.sample_chunk(state_, first, last);       // statistics (spec 1.6)
-    });
+    for_chunks(
+        n,
+        [&](std::size_t first, std::size_t last) {
+            scheduler_.leave_patches(state_, first, last);  // bed (spec 1.3)
+            bad += apply_boundaries(first, last);           // periodic x (spec 1.5)
+            stats_.sample_chunk(state_, first, last);       // statistics (spec 1.6)
+        },
+        Share::balanced);
     nan_count_ += bad.load();
     stats_.end_sample(n, dt_);
 }

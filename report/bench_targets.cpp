@@ -193,6 +193,14 @@ std::vector<BenchTarget> bench_targets(const Bench& b) {
                 "; the bare kernel, which shares nothing between the threads, ran {:.3g} times "
                 "as fast on two in the same blocks",
                 machine);
+        // The medians of the iterations' own ratios: a few slowed blocks move them less.
+        const double median = r ? r->counter("two_threads_to_one_median") : kNaN;
+        const double bare_median = r ? r->counter("bare_two_threads_to_one_median") : kNaN;
+        if (std::isfinite(median) && std::isfinite(bare_median))
+            t.out.back().note += fmt::format(
+                "; the medians of the iterations' own ratios: {:.3g} for the engine, {:.3g} for "
+                "the bare kernel (the target is judged on the ratio of the sums)",
+                median, bare_median);
     }
     {
         std::string others;

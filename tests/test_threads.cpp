@@ -65,6 +65,8 @@ struct Result {
     std::vector<Event> events;
     std::uint64_t lane_steps = 0, lane_fallbacks = 0;
     std::uint64_t fused_steps = 0, fused_fallbacks = 0;
+    std::vector<Hop> hops;  // the statistics' hops and sequences, from the events
+    std::vector<double> sequences;
 };
 
 // `steps` steps of the group on `threads` threads, statistics counting after the first 10,
@@ -120,7 +122,9 @@ Result run(const Case& c, int threads, bool force_fallback = false,
             e.contacts().lane_steps(),
             e.contacts().lane_fallbacks(),
             e.contacts().fused_steps(),
-            e.contacts().fused_fallbacks()};
+            e.contacts().fused_fallbacks(),
+            e.statistics().hops(),
+            e.statistics().hops_per_sequence()};
 }
 
 // The first index where two arrays differ in their bits, or -1.
@@ -181,6 +185,16 @@ void expect_same(const Case& c, const Result& one, const Result& two,
         << p.max_momentum_error << " vs " << q.max_momentum_error;
     EXPECT_EQ(first_event_difference(one.events, two.events), -1)
         << one.events.size() << " events vs " << two.events.size() << " (" << what << ")";
+    // The hop records follow the events on the threads that own their particles.
+    ASSERT_GT(one.hops.size(), 0u);
+    ASSERT_EQ(one.hops.size(), two.hops.size()) << what;
+    for (std::size_t k = 0; k < one.hops.size(); ++k) {
+        const Hop &a = one.hops[k], &b = two.hops[k];
+        ASSERT_TRUE(same_bits(a.height_d, b.height_d) && same_bits(a.length_d, b.length_d) &&
+                    same_bits(a.duration_s, b.duration_s))
+            << "hop " << k << " of " << one.hops.size() << " differs (" << what << ")";
+    }
+    EXPECT_EQ(one.sequences, two.sequences) << what;
 }
 
 class Threads : public ::testing::TestWithParam<Case> {};
