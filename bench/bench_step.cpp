@@ -38,6 +38,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -416,6 +417,43 @@ void BareKernelRK4(benchmark::State& state) {
 
 constexpr int kInterleavedBlock = 10;  // steps per block
 
+// How far apart the machine put the two threads' cores: the round trip of a flag between
+// them, in ns. The engine's threads share lines every step (the serial parts between its
+// parallel stages, the contacts' lanes), the bare kernel's none. In session 12 the
+// round trip read 64-95 ns in some minutes and 390-470 ns in others, and two threads
+// over one at N = 1e5 read 1.69-1.87 in the first and 1.24-1.49 in the second, while
+// the bare kernel kept 1.9-2.0. NaN without two threads.
+double core_round_trip_ns() {
+#ifdef _OPENMP
+    if (cores() < 2) return std::nan("");
+    constexpr int kTrips = 20000;
+    std::atomic<int> flag{0};
+    double ns = 0;
+#pragma omp parallel num_threads(2)
+    {
+        if (omp_get_thread_num() == 0) {
+            const auto t0 = Clock::now();
+            for (int k = 0; k < kTrips; ++k) {
+                flag.store(1, std::memory_order_release);
+                while (flag.load(std::memory_order_acquire) != 0) {
+                }
+            }
+            ns = 1e9 * seconds_since(t0) / kTrips;
+            flag.store(-1, std::memory_order_release);
+        } else {
+            for (;;) {
+                const int f = flag.load(std::memory_order_acquire);
+                if (f < 0) break;
+                if (f == 1) flag.store(0, std::memory_order_release);
+            }
+        }
+    }
+    return ns;
+#else
+    return std::nan("");
+#endif
+}
+
 void InterleavedRatios(benchmark::State& state) {
     const int n = int(state.range(0));
     Spun* sp = spun(Variant{"full_physics"}, n, state);
@@ -435,6 +473,7 @@ void InterleavedRatios(benchmark::State& state) {
     // Each iteration's own ratios, for their medians: a core slowed by the machine for a
     // few blocks moves the ratio of the sums, and moves the median far less.
     std::vector<double> two_to_one, bare_two_to_one;
+    const double round_trip_before = core_round_trip_ns();
     for (auto _ : state) {
         double block_seconds[kModes] = {0, 0, 0, 0};
         for (int mode = 0; mode < kModes; ++mode) {
@@ -479,6 +518,8 @@ void InterleavedRatios(benchmark::State& state) {
     state.counters["bare_two_threads_per_s"] = steps / seconds[3];
     state.counters["bare_two_threads_to_one"] = seconds[0] / seconds[3];
     state.counters["two_threads_to_one_median"] = median(two_to_one);
+    state.counters["core_round_trip_ns_before"] = round_trip_before;
+    state.counters["core_round_trip_ns_after"] = core_round_trip_ns();
     state.counters["bare_two_threads_to_one_median"] = median(bare_two_to_one);
     // Per stage: its share of the one-thread step, and its own two-thread speed-up.
     const char* names[4] = {"kernel", "bed", "pairs", "statistics"};

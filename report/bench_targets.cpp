@@ -201,6 +201,15 @@ std::vector<BenchTarget> bench_targets(const Bench& b) {
                 "; the medians of the iterations' own ratios: {:.3g} for the engine, {:.3g} for "
                 "the bare kernel (the target is judged on the ratio of the sums)",
                 median, bare_median);
+        // How far apart the machine put the two cores (docs/bench.md, session 12).
+        const double trip0 = r ? r->counter("core_round_trip_ns_before") : kNaN;
+        const double trip1 = r ? r->counter("core_round_trip_ns_after") : kNaN;
+        if (std::isfinite(trip0) && std::isfinite(trip1))
+            t.out.back().note += fmt::format(
+                "; a flag's round trip between the two cores took {:.0f} ns before and {:.0f} ns "
+                "after (here 64–95 ns when the machine puts them close, 390–470 ns when far, "
+                "where two threads lose a quarter of their factor)",
+                trip0, trip1);
     }
     {
         std::string others;
