@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -46,6 +47,71 @@ TEST(Parallel, TheFirstChunksErrorReachesTheCaller) {
     }
     EXPECT_EQ(max_over_chunks(n, 0.0, [](std::size_t first, std::size_t) { return double(first); }),
               double(4 * kChunk));
+#ifdef _OPENMP
+    omp_set_num_threads(saved);
+#endif
+}
+
+// Balanced shares (chunks taken as threads finish) visit every chunk once, with its own
+// bounds, give the same exact max, and still report the first chunk's error.
+TEST(Parallel, BalancedSharesVisitEveryChunkOnce) {
+#ifdef _OPENMP
+    const int saved = omp_get_max_threads();
+    omp_set_num_threads(2);
+#endif
+    const std::size_t n = 7 * kChunk + 123;
+    std::vector<std::atomic<int>> visits(chunks(n));
+    std::atomic<bool> bounds_ok{true};
+    for_chunks(
+        n,
+        [&](std::size_t first, std::size_t last) {
+            ++visits[first / kChunk];
+            if (first % kChunk != 0 || last != std::min(n, first + kChunk)) bounds_ok = false;
+        },
+        Share::balanced);
+    for (std::size_t c = 0; c < visits.size(); ++c) EXPECT_EQ(visits[c].load(), 1) << "chunk " << c;
+    EXPECT_TRUE(bounds_ok);
+    EXPECT_EQ(
+        max_over_chunks(
+            n, -1.0, [](std::size_t, std::size_t last) { return double(last); }, Share::balanced),
+        double(n));
+    try {
+        for_chunks(
+            n,
+            [&](std::size_t first, std::size_t) {
+                if (first >= 3 * kChunk)
+                    throw std::runtime_error("chunk " + std::to_string(first / kChunk));
+            },
+            Share::balanced);
+        ADD_FAILURE() << "for_chunks swallowed the error";
+    } catch (const std::runtime_error& e) {
+        EXPECT_STREQ(e.what(), "chunk 3");
+    }
+#ifdef _OPENMP
+    omp_set_num_threads(saved);
+#endif
+}
+
+// for_thread_shares: one call a thread, over its contiguous share, and [0, n) once below
+// the parallel threshold.
+TEST(Parallel, ThreadSharesCoverEveryParticleOnce) {
+#ifdef _OPENMP
+    const int saved = omp_get_max_threads();
+    omp_set_num_threads(2);
+#endif
+    for (const std::size_t n : {std::size_t(10), kParallelMin + 77, std::size_t(100000)}) {
+        std::vector<std::atomic<int>> hits(n);
+        std::atomic<int> calls{0};
+        for_thread_shares(n, [&](std::size_t first, std::size_t last) {
+            ++calls;
+            for (std::size_t i = first; i < last; ++i) ++hits[i];
+        });
+        for (std::size_t i = 0; i < n; ++i)
+            ASSERT_EQ(hits[i].load(), 1) << "N = " << n << ", particle " << i;
+#ifdef _OPENMP
+        EXPECT_EQ(calls.load(), n < kParallelMin ? 1 : 2) << "N = " << n;
+#endif
+    }
 #ifdef _OPENMP
     omp_set_num_threads(saved);
 #endif
