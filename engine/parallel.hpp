@@ -124,26 +124,6 @@ void for_chunks(std::size_t n, Body&& body, Share share = Share::contiguous) {
     errors.rethrow();
 }
 
-// Runs body(first, last) once on each thread, over the particles its chunks cover in
-// for_chunks: [0, n) once when n is small. For work that is not split by chunk (a pass
-// over a step's events, each handled by the thread that owns its particle).
-template <class Body>
-void for_thread_shares(std::size_t n, Body&& body) {
-    if (n < kParallelMin) {
-        body(std::size_t(0), n);
-        return;
-    }
-    ChunkErrors errors;
-#pragma omp parallel
-    {
-        const auto t = std::size_t(thread_id()), threads = std::size_t(team_size());
-        const std::size_t first = std::min(n, first_chunk(t, threads, n) * kChunk);
-        const std::size_t last = std::min(n, first_chunk(t + 1, threads, n) * kChunk);
-        errors.run(std::ptrdiff_t(t), [&] { body(first, last); });
-    }
-    errors.rethrow();
-}
-
 // The largest body(first, last) over the chunks; max is exact, so the result does not
 // depend on the thread split.
 template <class Body>

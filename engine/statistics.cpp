@@ -64,7 +64,6 @@ Statistics::Statistics(const Scene& scene, double mass, std::size_t n, double do
     bin_scratch_.assign(std::size_t(max_threads()), std::vector<std::uint32_t>(kChunk));
     for (auto& part : partials_) part.occupancy.assign(bins_, 0.0), part.sum_u.assign(bins_, 0.0);
     sequence_lengths_.reserve(kMaxStoredHops);
-    outcomes_.reserve(256 + n / 8);  // as the engine's events (Engine::Engine)
 }
 
 std::vector<double> Statistics::bin_centres_d() const {
@@ -82,81 +81,22 @@ int Statistics::bin_of(double y) const {
 void Statistics::on_events(const std::vector<Event>& events, const ParticleArrays& s,
                            bool counting) {
     counting_ = counting;
-    if (outcomes_.size() < events.size()) outcomes_.resize(events.size());
-    // Each particle's hop record follows its own events, in their order: the thread
-    // that owns the particle's slot updates it, while it is in that thread's cache, and
-    // notes what the event closed. The block's sums then take those notes in the events'
-    // order on one thread, so the sums are the same bits on any thread count.
-    for_thread_shares(s.size(), [&](std::size_t first, std::size_t last) {
-        update_hop_records(events, s, first, last);
-    });
-    if (!counting_) return;
-    for (std::size_t e = 0; e < events.size(); ++e) {
-        const Event& ev = events[e];
-        const EventOutcome& out = outcomes_[e];
-        switch (ev.kind) {
-            case EventKind::relaunch:
-                break;
-            case EventKind::bed_impact:
-                if (out.closed_hop) {
-                    ++block_.hops;
-                    block_.hop_height += out.hop.height_d;
-                    block_.hop_length += out.hop.length_d;
-                    block_.hop_duration += out.hop.duration_s;
-                    if (hops_.size() < kMaxStoredHops) hops_.push_back(out.hop);
-                }
-                ++block_.bed_impacts;
-                break;
-            case EventKind::stop:
-                if (out.closed_sequence) {
-                    ++block_.sequences;
-                    block_.sequence_hops += out.sequence_hops;
-                    if (sequence_lengths_.size() < kMaxStoredHops)
-                        sequence_lengths_.push_back(double(out.sequence_hops));
-                }
-                ++block_.stops;
-                break;
-            case EventKind::particle_collision: {
-                ++block_.collisions_total;
-                const int k = bin_of(ev.y);
-                if (k >= 0) {
-                    block_.collisions[std::size_t(k)] += 1.0;
-                    block_.momentum_up[std::size_t(k)] += ev.momentum_up;
-                }
-                break;
-            }
-        }
-    }
-}
-
-void Statistics::update_hop_records(const std::vector<Event>& events, const ParticleArrays& s,
-                                    std::size_t first, std::size_t last) {
-    const auto owned = [&](std::int32_t slot) { return std::size_t(slot) - first < last - first; };
     // The events' particles are scattered: request their hop fields a few events ahead.
     constexpr std::size_t kAhead = 8;
-    const auto request = [&](const Event& ev) {
-        if (!owned(ev.slot_i)) return;
-        const auto i = std::size_t(ev.slot_i);
+    const auto request = [&](std::size_t i) {  // i: the particle's slot
         prefetch(&s.wraps[i]);
         prefetch(&hop_[i]);
         prefetch(&hop_[i].open);  // a record that straddles two lines
         prefetch(&hop_peak_[i]);
     };
-    for (std::size_t e = 0; e < std::min(kAhead, events.size()); ++e) request(events[e]);
+    for (std::size_t e = 0; e < std::min(kAhead, events.size()); ++e)
+        request(std::size_t(events[e].slot_i));
     for (std::size_t e = 0; e < events.size(); ++e) {
-        if (e + kAhead < events.size()) request(events[e + kAhead]);
+        if (e + kAhead < events.size()) request(std::size_t(events[e + kAhead].slot_i));
         const Event& ev = events[e];
-        if (ev.kind == EventKind::particle_collision) {
-            if (!counting_) continue;  // (a hop's peak has never counted spin-up collisions)
-            for (const std::int32_t p : {ev.slot_i, ev.slot_j})
-                if (owned(p)) hop_peak_[std::size_t(p)] = std::max(hop_peak_[std::size_t(p)], ev.y);
-            continue;
-        }
-        if (!owned(ev.slot_i)) continue;
         const auto i = std::size_t(ev.slot_i);
         const double x_unwrapped = ev.x + length_ * double(s.wraps[i]);
         HopRecord& h = hop_[i];
-        EventOutcome& out = outcomes_[e];
         switch (ev.kind) {
             case EventKind::relaunch:
                 h.sequence_open = 1;
@@ -167,25 +107,47 @@ void Statistics::update_hop_records(const std::vector<Event>& events, const Part
                 hop_peak_[i] = ev.y;
                 break;
             case EventKind::bed_impact:
-                out.closed_hop = h.open;
                 if (h.open) {
-                    out.hop = Hop{(std::max(hop_peak_[i], ev.y) - 0.5 * d_) / d_,
+                    const Hop hop{(std::max(hop_peak_[i], ev.y) - 0.5 * d_) / d_,
                                   (x_unwrapped - h.x0) / d_, ev.t - h.t0};
+                    if (counting_) {
+                        ++block_.hops;
+                        block_.hop_height += hop.height_d;
+                        block_.hop_length += hop.length_d;
+                        block_.hop_duration += hop.duration_s;
+                        if (hops_.size() < kMaxStoredHops) hops_.push_back(hop);
+                    }
                     ++h.sequence_hops;
                 }
+                if (counting_) ++block_.bed_impacts;
                 h.open = 1;
                 h.t0 = ev.t;
                 h.x0 = x_unwrapped;
                 hop_peak_[i] = ev.y;
                 break;
             case EventKind::stop:
-                out.closed_sequence = h.sequence_open;
-                out.sequence_hops = h.sequence_hops;
+                if (h.sequence_open && counting_) {
+                    ++block_.sequences;
+                    block_.sequence_hops += h.sequence_hops;
+                    if (sequence_lengths_.size() < kMaxStoredHops)
+                        sequence_lengths_.push_back(double(h.sequence_hops));
+                }
+                if (counting_) ++block_.stops;
                 h.sequence_open = 0;
                 h.open = 0;
                 break;
-            case EventKind::particle_collision:
+            case EventKind::particle_collision: {
+                if (!counting_) break;
+                ++block_.collisions_total;
+                const int k = bin_of(ev.y);
+                if (k >= 0) {
+                    block_.collisions[std::size_t(k)] += 1.0;
+                    block_.momentum_up[std::size_t(k)] += ev.momentum_up;
+                }
+                for (auto p : {ev.slot_i, ev.slot_j})
+                    hop_peak_[std::size_t(p)] = std::max(hop_peak_[std::size_t(p)], ev.y);
                 break;
+            }
         }
     }
 }

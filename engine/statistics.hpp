@@ -88,9 +88,6 @@ class Statistics {
 
   private:
     int bin_of(double y) const;
-    // The hop records of the slots [first, last) through this step's events, in order.
-    void update_hop_records(const std::vector<Event>& events, const ParticleArrays& s,
-                            std::size_t first, std::size_t last);
 
     const Scene& scene_;
     double d_, bin_width_, mass_, length_, u_star_;
@@ -113,13 +110,6 @@ class Statistics {
     static_assert(sizeof(HopRecord) == 24);
     std::vector<HopRecord> hop_;
     std::vector<double> hop_peak_;
-    // Per event of the step: what it closed (a hop, a sequence), for the block's sums.
-    struct EventOutcome {
-        Hop hop;
-        std::uint32_t sequence_hops;
-        std::uint8_t closed_hop, closed_sequence;
-    };
-    std::vector<EventOutcome> outcomes_;
     // Per chunk of particles, one step's sums (see sample_chunk()).
     struct SamplePartial {
         std::vector<double> occupancy, sum_u;

@@ -92,31 +92,6 @@ TEST(Parallel, BalancedSharesVisitEveryChunkOnce) {
 #endif
 }
 
-// for_thread_shares: one call a thread, over its contiguous share, and [0, n) once below
-// the parallel threshold.
-TEST(Parallel, ThreadSharesCoverEveryParticleOnce) {
-#ifdef _OPENMP
-    const int saved = omp_get_max_threads();
-    omp_set_num_threads(2);
-#endif
-    for (const std::size_t n : {std::size_t(10), kParallelMin + 77, std::size_t(100000)}) {
-        std::vector<std::atomic<int>> hits(n);
-        std::atomic<int> calls{0};
-        for_thread_shares(n, [&](std::size_t first, std::size_t last) {
-            ++calls;
-            for (std::size_t i = first; i < last; ++i) ++hits[i];
-        });
-        for (std::size_t i = 0; i < n; ++i)
-            ASSERT_EQ(hits[i].load(), 1) << "N = " << n << ", particle " << i;
-#ifdef _OPENMP
-        EXPECT_EQ(calls.load(), n < kParallelMin ? 1 : 2) << "N = " << n;
-#endif
-    }
-#ifdef _OPENMP
-    omp_set_num_threads(saved);
-#endif
-}
-
 }  // namespace
 
 // The threads' shares of the chunks: contiguous, every chunk once, and balanced to within
