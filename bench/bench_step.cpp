@@ -420,9 +420,9 @@ constexpr int kInterleavedBlock = 10;  // steps per block
 // How far apart the machine put the two threads' cores: the round trip of a flag between
 // them, in ns. The engine's threads share lines every step (the serial parts between its
 // parallel stages, the contacts' lanes), the bare kernel's none. In session 12 the
-// round trip read 64-95 ns in some minutes and 390-470 ns in others, and two threads
-// over one at N = 1e5 read 1.69-1.87 in the first and 1.24-1.49 in the second, while
-// the bare kernel kept 1.9-2.0. NaN without two threads.
+// round trip read 64-120 ns in some minutes and 390-495 ns in others, and two threads
+// over one at N = 1e5 read up to 1.9 in the first and 1.24-1.6 in the second, while the
+// bare kernel kept 1.9-2.0 (docs/bench.md). NaN without two threads.
 double core_round_trip_ns() {
 #ifdef _OPENMP
     if (cores() < 2) return std::nan("");

@@ -207,8 +207,8 @@ std::vector<BenchTarget> bench_targets(const Bench& b) {
         if (std::isfinite(trip0) && std::isfinite(trip1))
             t.out.back().note += fmt::format(
                 "; a flag's round trip between the two cores took {:.0f} ns before and {:.0f} ns "
-                "after (here 64–95 ns when the machine puts them close, 390–470 ns when far, "
-                "where two threads lose a quarter of their factor)",
+                "after (docs/bench.md, session 12: with the cores put hundreds of ns apart, the "
+                "engine's two threads lost about a quarter of their factor there)",
                 trip0, trip1);
     }
     {

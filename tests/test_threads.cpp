@@ -185,7 +185,7 @@ void expect_same(const Case& c, const Result& one, const Result& two,
         << p.max_momentum_error << " vs " << q.max_momentum_error;
     EXPECT_EQ(first_event_difference(one.events, two.events), -1)
         << one.events.size() << " events vs " << two.events.size() << " (" << what << ")";
-    // The hop records follow the events on the threads that own their particles.
+    // The statistics' hops and sequences, from the events in their one order.
     ASSERT_GT(one.hops.size(), 0u);
     ASSERT_EQ(one.hops.size(), two.hops.size()) << what;
     for (std::size_t k = 0; k < one.hops.size(); ++k) {
