@@ -460,11 +460,16 @@ double ContactScheduler::find_bed_candidates(ParticleArrays& s, std::size_t firs
     const double* __restrict y = s.y.data();
     const double* __restrict ye = s.y_end.data();
     const std::uint8_t* __restrict resting = s.resting.data();
-    double worst = 0.0;
-#pragma omp simd reduction(max : worst)
-    for (std::size_t i = first; i < last; ++i) worst = std::max(worst, std::abs(xe[i] - x[i]));
+    double worst = 0.0, upstream = 0.0;
+#pragma omp simd reduction(max : worst, upstream)
+    for (std::size_t i = first; i < last; ++i) {
+        worst = std::max(worst, std::abs(xe[i] - x[i]));
+        upstream = std::max(upstream, x[i] - xe[i]);
+    }
+    Scratch& sc = scratch_[std::size_t(thread_id())];
+    sc.upstream = std::max(sc.upstream, upstream);
     if (!bed_on_) return worst;
-    std::uint32_t* picked = scratch_[std::size_t(thread_id())].picked.data();
+    std::uint32_t* picked = sc.picked.data();
     std::size_t count = 0;
     for (std::size_t i = first; i < last; ++i) {
         picked[count] = std::uint32_t(i);
@@ -485,19 +490,21 @@ void ContactScheduler::find_pair_candidates(const ParticleArrays& s) {
     if (!pairs_on_) return;
     // The residual overlap left by the previous step (a check, spec 3) is measured on
     // the same sweep, at the start positions.
+    const double upstream = pass_upstream();
     counters_.max_overlap = max_over_chunks(
         s.size(), counters_.max_overlap,
         [&](std::size_t first, std::size_t last) {
-            return sweep_places(s, first, last, max_excursion_, scratch_[std::size_t(thread_id())],
+            return sweep_places(s, first, last, max_excursion_, upstream,
+                                scratch_[std::size_t(thread_id())],
                                 found_[std::size_t(thread_id())]);
         },
         Share::balanced);
 }
 
 double ContactScheduler::sweep_places(const ParticleArrays& s, std::size_t first, std::size_t last,
-                                      double excursion, Scratch& sc,
+                                      double excursion, double upstream, Scratch& sc,
                                       std::vector<Candidate>& found) const {
-    const double d = physics_.d, reach = d + excursion;
+    const double d = physics_.d;
     const double window = d + 2.0 * excursion;
     const std::uint32_t* order = broad_.order().data();
     const double* keys = broad_.keys().data();
@@ -536,7 +543,11 @@ double ContactScheduler::sweep_places(const ParticleArrays& s, std::size_t first
     };
     if (!dense_mode_) {
         // No particle has a record yet: every path is its chord, and x_start is
-        // the sorted key, so the sweep reads only the keys and x_end.
+        // the sorted key, so the sweep reads only the keys and x_end. A partner's range
+        // starts at most `upstream` behind its key, so a place need look no further ahead
+        // than its own range's end plus d and that: most chords go downstream, and the
+        // largest excursion either way would look ahead one more excursion.
+        const double chord_reach = d + upstream;
         const auto pair = [&](std::size_t k, std::size_t m, double shift)
             __attribute__((always_inline)) {
             const std::uint32_t i = order[k], j = order[m];
@@ -545,7 +556,7 @@ double ContactScheduler::sweep_places(const ParticleArrays& s, std::size_t first
         };
         const auto limit = [&](std::size_t k) {
             const std::uint32_t i = order[k];
-            return resting[i] ? -inf : reach_ahead(keys[k], xe[i], reach);
+            return resting[i] ? -inf : reach_ahead(keys[k], xe[i], chord_reach);
         };
         if (broad_.sweeps_all(window)) {
             broad_.sweep_pairs(first, last, window, limit, pair);
@@ -559,7 +570,7 @@ double ContactScheduler::sweep_places(const ParticleArrays& s, std::size_t first
         const std::size_t width = last - first;
         const std::uint32_t* __restrict place_order = order + first;
         const double* __restrict place_key = keys + first;
-        const double reach_c = reach;
+        const double reach_c = chord_reach;
 #pragma omp simd
         for (std::size_t c = 0; c < width; ++c)
             hi[c] = reach_ahead(place_key[c], xe[place_order[c]], reach_c);
@@ -582,6 +593,7 @@ double ContactScheduler::sweep_places(const ParticleArrays& s, std::size_t first
                 broad_.sweep_from(picked[c], hi[picked[c] - first], pair);
         return overlap;
     }
+    const double reach = d + excursion;
     broad_.sweep_pairs(
         first, last, window,
         [&](std::size_t k) {
@@ -859,12 +871,14 @@ void ContactScheduler::run_tile(ParticleArrays& s, std::size_t tile, Lane& L, Ti
             L.pool.push_back(bed[c]);
         }
     }
-    // The tile's pair candidates: the pass's sweep, over the tile's places only.
+    // The tile's pair candidates: the pass's sweep, over the tile's places only. The pass
+    // has not ended, so the excursions' bound bounds the upstream reach too (a bound of
+    // its own gained nothing at 10^6).
     own.found.clear();
     const auto sweep = [&](std::size_t first, std::size_t last) {
         for (std::size_t c = first; c < last; c += kChunk)
             L.overlap = std::max(L.overlap, sweep_places(s, c, std::min(last, c + kChunk), T.bound,
-                                                         scratch, own.found));
+                                                         T.bound, scratch, own.found));
     };
     if (tile + 1 < count) {
         sweep(T.cuts[tile], T.cuts[tile + 1]);
@@ -1139,6 +1153,7 @@ void ContactScheduler::clear_step(std::size_t n) {
     active_lanes_ = 1;
     for (Lane& L : lanes_) L.clear();
     for (std::vector<Candidate>& found : found_) found.clear();
+    for (Scratch& sc : scratch_) sc.upstream = 0.0;
     pieces_.clear();
 }
 

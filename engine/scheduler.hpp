@@ -125,6 +125,9 @@ class ContactScheduler {
     struct Scratch {
         std::vector<double> reach_hi;
         std::vector<std::uint32_t> picked;
+        // The largest x_start - x_end among the chords of this thread's chunks this step:
+        // how far upstream a chord may start a partner's range (the sweep's reach).
+        double upstream = 0.0;
     };
     struct Candidate {
         double r;
@@ -317,9 +320,11 @@ class ContactScheduler {
     // The pair candidates before any contact: one sweep over the sorted order, in parallel.
     void find_pair_candidates(const ParticleArrays& s);
     // That sweep over the places [first, last) (at most kChunk), for excursions up to
-    // `excursion`, into `found`; returns the largest overlap at the start.
+    // `excursion` and chords reaching at most `upstream` behind their start, into
+    // `found`; returns the largest overlap at the start.
     double sweep_places(const ParticleArrays& s, std::size_t first, std::size_t last,
-                        double excursion, Scratch& sc, std::vector<Candidate>& found) const;
+                        double excursion, double upstream, Scratch& sc,
+                        std::vector<Candidate>& found) const;
     // Tile fusion: the tiles cut at begin_step (false: the step is not fused), one tile's
     // contacts, and at resolve() the tiles' events merged into one order.
     bool cut_tiles(const ParticleArrays& s);
@@ -371,6 +376,12 @@ class ContactScheduler {
     bool fusion_enabled_ = true;
     std::size_t tile_places_ = kTilePlaces, fuse_min_ = kFuseMin;
     double last_pass_excursion_ = 0.0;  // the previous step's, for the tiles' bound
+    // The largest x_start - x_end of the integrator's pass so far (every thread's chunks).
+    double pass_upstream() const {
+        double upstream = 0.0;
+        for (const Scratch& sc : scratch_) upstream = std::max(upstream, sc.upstream);
+        return upstream;
+    }
     std::uint64_t fused_steps_ = 0, fused_fallbacks_ = 0;
     ContactCounters counters_;
     double bed_seconds_ = 0, pair_seconds_ = 0;

@@ -332,6 +332,30 @@ TEST(BroadPhase, SortedSweepGivesTheSameRunAsAllPairs) {
     EXPECT_EQ(sweep.state().v, oracle.state().v);
 }
 
+TEST(BroadPhase, SweepMeetsChordsGoingUpstream) {
+    // The sweep looks ahead of a place by its own chord's end, d, and the farthest any
+    // chord goes upstream (not the largest excursion either way): every other particle
+    // here starts against the flow, so chords do go upstream, into their neighbours'.
+    for (const CollisionTiming timing : {CollisionTiming::paper, CollisionTiming::ordered}) {
+        Scene s = full_physics_group(200, 1.0, timing);
+        for (std::size_t i = 1; i < s.particles.initial.size(); i += 2)
+            s.particles.initial[i].u = -1.5;
+        Engine sweep(s, StreamDomain::particle, 200, 1.0, false),
+            oracle(s, StreamDomain::particle, 200, 1.0, true);
+        load(sweep, s);
+        load(oracle, s);
+        for (std::uint64_t step = 0; step < 100; ++step) {
+            sweep.step(step, true);
+            oracle.step(step, true);
+        }
+        EXPECT_GT(sweep.contacts().counters().particle_collisions, 20u);
+        EXPECT_EQ(sweep.contacts().counters().particle_collisions,
+                  oracle.contacts().counters().particle_collisions);
+        EXPECT_EQ(sweep.state().x, oracle.state().x);
+        EXPECT_EQ(sweep.state().v, oracle.state().v);
+    }
+}
+
 TEST(Group, CollisionsOffBehavesExactlyAsSingleRunsWithTheSameStreams) {
     Scene group = full_physics_group(6, 0.1, CollisionTiming::paper);
     group.effects.particle_collisions = false;
