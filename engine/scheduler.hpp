@@ -54,7 +54,8 @@ class ContactScheduler {
 
     // After the integrator, for the particles [first, last) (the engine's pass over each
     // chunk while it is in cache): finds the bed contacts of those whose chord comes down
-    // to the bed, and returns their largest excursion in x. Nothing in dense timing, whose
+    // to the bed, and returns their largest excursion in x (and keeps, per thread, the
+    // farthest a chord goes upstream, for the pair sweep). Nothing in dense timing, whose
     // paths resolve() builds first.
     double find_bed_candidates(ParticleArrays& s, std::size_t first, std::size_t last);
 
