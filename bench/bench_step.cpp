@@ -680,7 +680,7 @@ struct TempDir {
     }
 };
 
-// One iteration: kFramesPerBlock frames, then the block flush that writes them (chunked,
+// One iteration: kFramesPerBlock frames, then the flush that writes them (chunked,
 // compressed). Items = particle-frames; s_per_frame and bytes_per_frame are the figures.
 void OutputFrames(benchmark::State& state, bool float32) {
     const int n = int(state.range(0));
@@ -700,7 +700,10 @@ void OutputFrames(benchmark::State& state, bool float32) {
             w.frame(t, f);
             t += sc.run.output_stride * sc.numerics.dt;
         }
-        w.block(fr.engine->statistics(), fr.steps);
+        // Written out at each iteration: block() writes at most once a second, and left to
+        // it the frames stayed in the buffers past the timed loop (0 bytes written, and a
+        // tenth of the time, in some runs).
+        w.flush();
         frames += fr.frames.size();
     }
     const auto size1 = std::filesystem::file_size(w.part_path());

@@ -473,6 +473,11 @@ void RunFileWriter::block(const Statistics& stats, std::uint64_t steps) {
     ++m.blocks_flushed;
 }
 
+void RunFileWriter::flush() {
+    impl_->flush_buffers();
+    impl_->file.flush(H5F_SCOPE_GLOBAL);
+}
+
 void RunFileWriter::finish(const RunOutcome& o, const Statistics& stats) {
     Impl& m = *impl_;
     m.flush_buffers();

@@ -41,6 +41,9 @@ class RunFileWriter {
     void frame(double t, const ParticleArrays& s);             // buffered
     void events(const std::vector<Event>& step_events);        // buffered, filtered
     void block(const Statistics& stats, std::uint64_t steps);  // writes buffers and flushes
+    // Writes the buffered frames and events now, whatever block()'s once-a-second rule
+    // would do (the output benchmark's measure of a frame's whole cost).
+    void flush();
     void set_failure(const std::string& message) { failure_ = message; }
     // The flag the signal handler sets. A run that stops while it is set is marked
     // `interrupted` (not `failed`), also when it stops before finish() (in the pre-run).

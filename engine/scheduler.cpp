@@ -293,9 +293,14 @@ void ContactScheduler::schedule_particle(Lane& L, ParticleArrays& s, std::uint32
     found.clear();
     schedule_bed(s, i, found);
     if (pairs_on_ && !s.resting[i]) {
-        const double reach = physics_.d + L.max_excursion;
+        // A partner's path ends at most max_excursion ahead of its start x and begins at
+        // most max_upstream behind it: those behind i are sought max_excursion farther
+        // back, those ahead only max_upstream farther on.
+        const double d = physics_.d;
+        const double lo = hull_lo(s, i) - d - L.max_excursion;
+        const double hi = hull_hi(s, i) + d + L.max_upstream;
         const bool alone = !undoable_;
-        broad_.for_each_near(i, hull_lo(s, i) - reach, hull_hi(s, i) + reach, [&](std::uint32_t j) {
+        broad_.for_each_near(i, lo, hi, [&](std::uint32_t j) {
             // Another lane's particle is off limits (it may be changing right now).
             if (!alone && !in_lane(L, broad_.place(j))) {
                 L.conflict = true;
@@ -510,7 +515,11 @@ double ContactScheduler::sweep_places(const ParticleArrays& s, std::size_t first
     const double* keys = broad_.keys().data();
     constexpr double inf = std::numeric_limits<double>::infinity();
     const PairSet no_pairs_done;  // no collision yet this step
-    double overlap = 0.0;
+    // The residual overlap from the closest overlapping pair: d - sqrt(g) falls as g
+    // grows, in rounded arithmetic too, so one square root gives the largest (not one a
+    // pair: in dense flows every place meets a few).
+    double closest = inf;
+    const auto overlap = [&] { return closest < inf ? d - std::sqrt(closest) : 0.0; };
     const double* __restrict xe = s.x_end.data();
     const double* __restrict y = s.y.data();
     const double* __restrict ye = s.y_end.data();
@@ -530,7 +539,7 @@ double ContactScheduler::sweep_places(const ParticleArrays& s, std::size_t first
         const double dx = keys[k] - keys[m] - shift, dy = y[i] - y[j];
         const double gap2 = dx * dx + dy * dy;
         const bool overlapping = live & (keys[m] + shift - keys[k] < d) & (gap2 < d * d);
-        overlap = std::max(overlap, overlapping ? d - std::sqrt(gap2) : 0.0);
+        closest = std::min(closest, overlapping ? gap2 : inf);
         bool near = live & !(lo_j + shift > hi_i + d) & !(lo_i > hi_j + shift + d);
         if (chords) {
             const bool y_near = !(std::min(y[j], ye[j]) > std::max(y[i], ye[i]) + d) &
@@ -560,7 +569,7 @@ double ContactScheduler::sweep_places(const ParticleArrays& s, std::size_t first
         };
         if (broad_.sweeps_all(window)) {
             broad_.sweep_pairs(first, last, window, limit, pair);
-            return overlap;
+            return overlap();
         }
         // The layer is dilute: most places have no one within reach ahead. A
         // vector pass computes every reach, a branch-free pass picks the places
@@ -591,7 +600,7 @@ double ContactScheduler::sweep_places(const ParticleArrays& s, std::size_t first
         for (std::size_t c = 0; c < count; ++c)
             if (!resting[order[picked[c]]])
                 broad_.sweep_from(picked[c], hi[picked[c] - first], pair);
-        return overlap;
+        return overlap();
     }
     const double reach = d + excursion;
     broad_.sweep_pairs(
@@ -605,7 +614,7 @@ double ContactScheduler::sweep_places(const ParticleArrays& s, std::size_t first
             const std::uint32_t i = order[k], j = order[m];
             visit(k, m, shift, hull_lo(s, i), hull_hi(s, i), hull_lo(s, j), hull_hi(s, j), false);
         });
-    return overlap;
+    return overlap();
 }
 
 void ContactScheduler::collect_candidates(Lane& L) {
@@ -792,7 +801,7 @@ bool ContactScheduler::cut_tiles(const ParticleArrays& s) {
     for (std::size_t k = threads; k < T.threads.size(); ++k) T.threads[k].failed = false;
     active_lanes_ = threads;
     for (std::size_t l = 0; l < threads; ++l) {
-        lanes_[l].max_excursion = T.bound;
+        lanes_[l].max_excursion = lanes_[l].max_upstream = T.bound;
         lanes_[l].overlap = 0.0;
         lanes_[l].run_starts.clear();
     }
@@ -1081,9 +1090,11 @@ void ContactScheduler::run_lane(Lane& L, ParticleArrays& s) {
         // The whole step's budget: lanes add theirs up after the merge (resolve).
         if (++L.processed > budget) check_contact_budget(L.processed, s.size());
         // Excursions only grow within a step, so earlier queries stay valid.
-        for (std::uint32_t k : {c.i, c.j})
-            L.max_excursion =
-                std::max({L.max_excursion, s.x[k] - hull_lo(s, k), hull_hi(s, k) - s.x[k]});
+        for (std::uint32_t k : {c.i, c.j}) {
+            const double behind = s.x[k] - hull_lo(s, k);
+            L.max_upstream = std::max(L.max_upstream, behind);
+            L.max_excursion = std::max({L.max_excursion, behind, hull_hi(s, k) - s.x[k]});
+        }
         schedule_particle(L, s, c.i);
         if (c.j != c.i) schedule_particle(L, s, c.j);
         if (L.conflict) return;  // the step runs again as one lane
@@ -1168,7 +1179,13 @@ void ContactScheduler::run_contacts(ParticleArrays& s, std::vector<Event>& event
                        threads <= 32 && split_lanes(s, threads);
     active_lanes_ = lanes ? threads : 1;
     undoable_ = lanes;
-    for (std::size_t l = 0; l < active_lanes_; ++l) lanes_[l].max_excursion = max_excursion_;
+    // Chords reach upstream at most as far as the pass's did; dense timing's records as far
+    // as their excursion.
+    const double upstream = dense_mode_ ? max_excursion_ : pass_upstream();
+    for (std::size_t l = 0; l < active_lanes_; ++l) {
+        lanes_[l].max_excursion = max_excursion_;
+        lanes_[l].max_upstream = upstream;
+    }
     bool fallback = false;
     if (lanes) {
         ++lane_steps_;
@@ -1197,6 +1214,7 @@ void ContactScheduler::run_contacts(ParticleArrays& s, std::vector<Event>& event
             active_lanes_ = 1;
             undoable_ = false;
             lanes_[0].max_excursion = max_excursion_;
+            lanes_[0].max_upstream = upstream;
         }
     }
     if (!lanes || fallback) {

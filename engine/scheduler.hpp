@@ -204,7 +204,8 @@ class ContactScheduler {
         std::vector<std::uint32_t> run_starts;  // tiles: where each tile's events begin
         double overlap = 0.0;                   // tiles: the sweep's largest start overlap
         ContactCounters counters;               // this step's, added to the scheduler's at the end
-        double max_excursion = 0.0;
+        double max_excursion = 0.0;  // the largest of its paths' excursions in x, either way
+        double max_upstream = 0.0;   // the farthest one of them reaches behind its start x
         std::uint64_t processed = 0;
         std::uint32_t first_place = 0, last_place = 0;  // sorted places [first, last), circular
         bool conflict = false;

@@ -334,12 +334,14 @@ TEST(BroadPhase, SortedSweepGivesTheSameRunAsAllPairs) {
 
 TEST(BroadPhase, SweepMeetsChordsGoingUpstream) {
     // The sweep looks ahead of a place by its own chord's end, d, and the farthest any
-    // chord goes upstream (not the largest excursion either way): every other particle
-    // here starts against the flow, so chords do go upstream, into their neighbours'.
+    // chord goes upstream (not the largest excursion either way), and so does the search
+    // after a contact: every other particle here starts against a weak flow, so paths do
+    // go upstream, into their neighbours'. Either reach without its upstream term fails.
     for (const CollisionTiming timing : {CollisionTiming::paper, CollisionTiming::ordered}) {
         Scene s = full_physics_group(200, 1.0, timing);
-        for (std::size_t i = 1; i < s.particles.initial.size(); i += 2)
-            s.particles.initial[i].u = -1.5;
+        s.flow.u_star = 0.02;  // a weak flow, slow to turn them round
+        for (std::size_t i = 0; i < s.particles.initial.size(); ++i)
+            s.particles.initial[i].u = i % 2 ? -1.5 : 1.5;
         Engine sweep(s, StreamDomain::particle, 200, 1.0, false),
             oracle(s, StreamDomain::particle, 200, 1.0, true);
         load(sweep, s);
