@@ -93,7 +93,9 @@ class Series {
         H5::DSetCreatPropList p = dataset_plist();
         p.setChunk(rank, chunk);
         p.setShuffle();
-        p.setDeflate(4);
+        // Level 1: trajectory frames wrote 1.4-1.6 times as fast as at level 4, for 1 %
+        // more bytes (Output/trajectory_*, 10^5 particles; zlib was 3/4 of the time).
+        p.setDeflate(1);
         ds_ = g.createDataSet(name, file_type, H5::DataSpace(rank, dims, maxdims), p);
         if (!units.empty()) set_attr(ds_, "units", units);
     }
