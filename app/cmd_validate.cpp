@@ -30,6 +30,20 @@ double predicted_bytes(const Scene& s, double n) {
     return traj + events + 200e3;
 }
 
+// What writing the trajectories costs beside the simulation, at large N: a frame of all
+// N particles took as long as about 20 steps of table 1's flow in double and 10 in float32
+// (make bench, Output/trajectory_* against Step/full_physics at 1e5, session 13; denser
+// flows step more slowly, so for them this overstates it).
+double output_to_simulation(const Scene& s, double n) {
+    if (!s.output.trajectories || n <= 0) return 0.0;
+    const double steps_per_frame = s.output.float32 ? 10.0 : 20.0;
+    const double m = s.output.particles.empty() ? n : double(s.output.particles.size());
+    const double t0 = std::max(0.0, s.output.t_start.value_or(0.0));
+    const double t1 = std::min(s.output.t_stop.value_or(s.run.t_end), s.run.t_end);
+    const double window = s.run.t_end > 0 ? std::max(0.0, t1 - t0) / s.run.t_end : 0.0;
+    return steps_per_frame * std::min(1.0, m / n) * window / double(s.run.output_stride);
+}
+
 std::string human_bytes(double b) {
     const char* units[] = {"B", "kB", "MB", "GB", "TB"};
     int k = 0;
@@ -128,6 +142,14 @@ void register_validate(CLI::App& app) {
         if (!ec && bytes > 0.9 * double(space.available))
             fmt::print("  warning: the run file may fill the disk ({} free)\n",
                        human_bytes(double(space.available)));
+        // Below ~1e4 particles a step's fixed costs dominate and the estimate says nothing.
+        const double writing = output_to_simulation(s, n);
+        if (n >= 1e4 && writing > 0.5)
+            fmt::print(
+                "  warning: writing the trajectories may take about {:.2g} times as long as the "
+                "simulation; output.particles, output.float32, output.t_start/t_stop or a larger "
+                "run.output_stride reduce it\n",
+                writing);
     });
 }
 

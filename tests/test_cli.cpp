@@ -441,6 +441,28 @@ TEST(CliValidate, GroupSceneShowsTheMeyerPeterMuellerRate) {
     EXPECT_NEAR(number_after(r.out, "MPM rate q_B"), q, 1e-3 * q) << r.out;
 }
 
+TEST(CliValidate, WarnsWhenWritingTrajectoriesWouldDominate) {
+    // 1e5 particles, every one in double every 5 steps: about 4 times the simulation.
+    const std::string warning = "warning: writing the trajectories may take about";
+    const std::vector<std::string> large = {"validate", config("table1_group.yaml"), "--set",
+                                            "particles.count=100000"};
+    const Result all = cli(large);
+    ASSERT_EQ(all.exit_code, 0) << describe(all);
+    EXPECT_NEAR(number_after(all.out, warning), 4.0, 1e-9) << all.out;
+    // A subset of 10 particles or a stride of 50 steps keeps it well below; float32 halves it.
+    for (const char* fix :
+         {"output.particles=[0, 1, 2, 3, 4, 5, 6, 7, 8, 9]", "run.output_stride=50"}) {
+        const Result r = cli(concat(large, {"--set", fix}));
+        ASSERT_EQ(r.exit_code, 0) << describe(r);
+        EXPECT_EQ(r.out.find(warning), std::string::npos) << fix << "\n" << r.out;
+    }
+    const Result f32 = cli(concat(large, {"--set", "output.float32=true"}));
+    EXPECT_NEAR(number_after(f32.out, warning), 2.0, 1e-9) << f32.out;
+    // The table-1 group itself (8 particles) gets no such warning.
+    const Result small = cli({"validate", config("table1_group.yaml")});
+    EXPECT_EQ(small.out.find(warning), std::string::npos) << small.out;
+}
+
 TEST(CliValidate, PredictedSizeBoundsTheActualFile) {
     TempDir dir;
     const std::vector<std::string> set = {"--set", "run.t_end=100", "--set",
