@@ -16,13 +16,18 @@ struct Check {
     double stated, derived;
 };
 
+// How long the trajectories are written for [s]: output.t_start..t_stop within the run.
+double trajectory_window(const Scene& s) {
+    const double t0 = s.output.t_start.value_or(0.0);
+    const double t1 = std::min(s.output.t_stop.value_or(s.run.t_end), s.run.t_end);
+    return std::max(0.0, t1 - t0);
+}
+
 // Predicted run-file size, from the output settings (trajectories dominate).
 double predicted_bytes(const Scene& s, double n) {
     const double dt = s.numerics.dt;
-    double t0 = s.output.t_start.value_or(0.0),
-           t1 = std::min(s.output.t_stop.value_or(s.run.t_end), s.run.t_end);
     const double frames =
-        s.output.trajectories ? std::max(0.0, (t1 - t0) / (dt * s.run.output_stride)) + 1 : 0;
+        s.output.trajectories ? trajectory_window(s) / (dt * s.run.output_stride) + 1 : 0;
     const double m = s.output.particles.empty() ? n : double(s.output.particles.size());
     const double traj = frames * (8.0 + m * 4.0 * (s.output.float32 ? 4.0 : 8.0));
     // Events: a hop of ~0.1 s per particle and a few collisions; 29 bytes per event.
@@ -38,10 +43,8 @@ double output_to_simulation(const Scene& s, double n) {
     if (!s.output.trajectories || n <= 0) return 0.0;
     const double steps_per_frame = s.output.float32 ? 10.0 : 20.0;
     const double m = s.output.particles.empty() ? n : double(s.output.particles.size());
-    const double t0 = std::max(0.0, s.output.t_start.value_or(0.0));
-    const double t1 = std::min(s.output.t_stop.value_or(s.run.t_end), s.run.t_end);
-    const double window = s.run.t_end > 0 ? std::max(0.0, t1 - t0) / s.run.t_end : 0.0;
-    return steps_per_frame * std::min(1.0, m / n) * window / double(s.run.output_stride);
+    const double share = s.run.t_end > 0 ? std::min(1.0, trajectory_window(s) / s.run.t_end) : 0;
+    return steps_per_frame * std::min(1.0, m / n) * share / double(s.run.output_stride);
 }
 
 std::string human_bytes(double b) {
