@@ -36,9 +36,9 @@ double predicted_bytes(const Scene& s, double n) {
 }
 
 // What writing the trajectories costs beside the simulation, at large N: a frame of all
-// N particles took as long as about 20 steps of table 1's flow in double and 10 in float32
-// (make bench, Output/trajectory_* against Step/full_physics at 1e5, session 13; denser
-// flows step more slowly, so for them this overstates it).
+// N particles took as long as 16 steps of table 1's flow in double and 6 in float32
+// (make bench, Output/trajectory_* against Step/full_physics at 1e5, session 13), rounded
+// up here to err towards warning; denser flows step more slowly, so for them it overstates.
 double output_to_simulation(const Scene& s, double n) {
     if (!s.output.trajectories || n <= 0) return 0.0;
     const double steps_per_frame = s.output.float32 ? 10.0 : 20.0;

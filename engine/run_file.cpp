@@ -94,7 +94,7 @@ class Series {
         p.setChunk(rank, chunk);
         p.setShuffle();
         // Level 1: trajectory frames wrote 1.4-1.6 times as fast as at level 4, for 1 %
-        // more bytes (Output/trajectory_*, 10^5 particles; zlib was 3/4 of the time).
+        // more bytes (Output/trajectory_*, 10^5 particles; zlib had 3/4 of its samples).
         p.setDeflate(1);
         ds_ = g.createDataSet(name, file_type, H5::DataSpace(rank, dims, maxdims), p);
         if (!units.empty()) set_attr(ds_, "units", units);
