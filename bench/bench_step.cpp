@@ -24,6 +24,8 @@
 //  Ratios/scaling_1e6_to_1e4_dense        the same for the dense flow
 //  Ratios/storage_sort/N      from a shuffled start, an engine that sorts its storage into
 //                             x order and one that never does, in alternating blocks
+//  Ratios/sweep_by_offset/N   dense flow: the pair sweep by offset and one place at a time,
+//                             in alternating blocks (the same run, checked)
 //  Memory/full_physics/N      resident bytes per particle of an engine (trajectories aside)
 //  Output/trajectory_{double,float32}/N   run-file frames: seconds and bytes per frame
 //  GroupRun_table1, SingleRun_table1      the table-1 runs to convergence
@@ -596,6 +598,43 @@ void InterleavedStorageSort(benchmark::State& state) {
     state.counters["sorted_to_unsorted"] = seconds[1] / seconds[0];
 }
 
+// The pair sweep by offset (scheduler.cpp, sweep_by_offset) as one measurement: two
+// dense-flow engines from the same start, one sweeping its dense chunks by offset and one
+// a place at a time, step in alternating blocks of 10 steps, one thread. Their runs must
+// stay bitwise the same (the same pairs are found either way); the benchmark fails if not.
+void InterleavedSweepByOffset(benchmark::State& state) {
+    const int n = int(state.range(0));
+    spun_cache().reset();  // two engines of their own; no third one alive
+    const Threads one(1);
+    const Variant v{"dense", CollisionTiming::paper, true};
+    const std::unique_ptr<Spun> systems[2] = {fresh(v, n), fresh(v, n)};
+    systems[1]->engine->set_sweep_by_offset(false);
+    for (const auto& sp : systems) spin_up(*sp);
+    constexpr int block = 10;
+    double seconds[2] = {0, 0};
+    for (auto _ : state)
+        for (int k = 0; k < 2; ++k) {
+            Spun& sp = *systems[k];
+            const auto t0 = Clock::now();
+            for (int m = 0; m < block; ++m) sp.engine->step(sp.step++, true);
+            seconds[k] += seconds_since(t0);
+        }
+    const auto& a = systems[0]->engine->state();
+    const auto& b = systems[1]->engine->state();
+    if (a.x != b.x || a.y != b.y || a.u != b.u || a.v != b.v) {
+        state.SkipWithError("the sweep by offset changed the run");
+        return;
+    }
+    const double steps = double(state.iterations()) * block * n;
+    common_counters(state, n, systems[0]->engine->dt());
+    state.counters["threads"] = 1;
+    state.counters["chunks_by_offset_per_step"] =
+        double(systems[0]->engine->contacts().chunks_swept_by_offset()) / double(systems[0]->step);
+    state.counters["by_offset_per_s"] = steps / seconds[0];
+    state.counters["by_place_per_s"] = steps / seconds[1];
+    state.counters["by_offset_to_by_place"] = seconds[1] / seconds[0];
+}
+
 // ---- Memory: resident bytes per particle of an engine, after its spin-up and its steps.
 
 double resident_bytes() {
@@ -860,6 +899,12 @@ void register_all() {
         ->UseRealTime();
     for (const auto& [n, iterations] : {std::pair{100000, 10}, {1000000, 2}})
         benchmark::RegisterBenchmark("Ratios/storage_sort", InterleavedStorageSort)
+            ->Arg(n)
+            ->Iterations(iterations)
+            ->UseRealTime();
+
+    for (const auto& [n, iterations] : {std::pair{10000, 100}, {100000, 10}})
+        benchmark::RegisterBenchmark("Ratios/sweep_by_offset", InterleavedSweepByOffset)
             ->Arg(n)
             ->Iterations(iterations)
             ->UseRealTime();

@@ -156,11 +156,13 @@ class BroadPhase {
                                  : std::numeric_limits<double>::infinity();
     }
 
-    // One place of sweep_pairs: f(k, m, shift) for the places m ahead of k up to `stop`.
+    // One place of sweep_pairs: f(k, m, shift) for the places m ahead of k up to `stop`,
+    // from `from` on (k + 1 unless the nearer ones were met otherwise).
     template <class F>
-    [[gnu::always_inline]] void sweep_from(std::size_t k, double stop, F&& f) const {
+    [[gnu::always_inline]] void sweep_from(std::size_t k, double stop, F&& f,
+                                           std::size_t from = 0) const {
         const std::size_t n = order_.size();
-        std::size_t m = k + 1;
+        std::size_t m = from > k ? from : k + 1;
         for (; m < n && keys_[m] <= stop; ++m) f(k, m, 0.0);
         if (m < n || !periodic_.enabled) return;
         // Past x = L: the images of the first particles, up to (not including) k.

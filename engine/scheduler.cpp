@@ -54,7 +54,7 @@ ContactScheduler::ContactScheduler(const Scene& scene, const Physics& physics,
       dense_mode_(scene.numerics.collision_timing == CollisionTiming::dense) {
     found_.resize(std::size_t(max_threads()));
     scratch_.resize(std::size_t(max_threads()));
-    for (Scratch& sc : scratch_) sc.reach_hi.resize(kChunk), sc.picked.resize(kChunk);
+    for (Scratch& sc : scratch_) sc.size_for_chunks();
     lanes_.resize(1);
 }
 
@@ -118,7 +118,7 @@ void ContactScheduler::reserve(std::size_t n) {
     found_.resize(std::size_t(max_threads()));
     for (auto& found : found_) found.reserve(contacts);
     scratch_.resize(std::size_t(max_threads()));
-    for (Scratch& sc : scratch_) sc.reach_hi.resize(kChunk), sc.picked.resize(kChunk);
+    for (Scratch& sc : scratch_) sc.size_for_chunks();
     const std::size_t tiles = std::max<std::size_t>(2, n / tile_places_);
     for (auto* a : {&tiles_.cuts, &tiles_.begin, &tiles_.ready, &tiles_.owner, &tiles_.run_order})
         a->reserve(tiles);
@@ -506,6 +506,121 @@ void ContactScheduler::find_pair_candidates(const ParticleArrays& s) {
         Share::balanced);
 }
 
+std::uint64_t ContactScheduler::chunks_swept_by_offset() const {
+    std::uint64_t sum = 0;
+    for (const Scratch& sc : scratch_) sum += sc.chunks_by_offset;
+    return sum;
+}
+
+std::uint64_t ContactScheduler::places_swept_past_offsets() const {
+    std::uint64_t sum = 0;
+    for (const Scratch& sc : scratch_) sum += sc.places_past_offsets;
+    return sum;
+}
+
+template <class Pair>
+[[gnu::noinline]] std::size_t ContactScheduler::sweep_by_offset(
+    const ParticleArrays& s, std::size_t first, std::size_t width, Scratch& sc,
+    std::vector<Candidate>& found, double& closest, Pair&& pair) const {
+    // The pairs by offset (dense chunks). A vector pass per offset o tests every place against
+    // the one o places ahead, on place-ordered copies of what the test reads (no gather
+    // in the pass, no branch per pair). A place's partners are the places ahead of it
+    // up to the first out of reach (the keys are sorted), so its last in-reach offset
+    // ends its sweep. Past kSweepOffsets, or once few places still have partners, the
+    // rest go one place at a time. The order in which pairs are found does not matter:
+    // the candidates are ordered by (r, kind, numbers) alone.
+    const double d = physics_.d;
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    constexpr double end_margin = 1.0 + 1e-6;  // as sweep_places
+    const PairSet no_pairs_done;
+    const std::uint32_t* __restrict place_order = broad_.order().data() + first;
+    const double* __restrict place_key = broad_.keys().data() + first;
+    const double* __restrict xe = s.x_end.data();
+    const double* __restrict y = s.y.data();
+    const double* __restrict ye = s.y_end.data();
+    const std::uint8_t* __restrict resting = s.resting.data();
+    const double* __restrict hi = sc.reach_hi.data();
+    std::uint32_t* __restrict picked = sc.picked.data();
+    const std::size_t n = s.size();
+    constexpr std::size_t offsets = kSweepOffsets;
+    // The places whose partners up to offsets + 1 ahead all lie before the end of the
+    // order; the last few places of the order are swept one at a time (images).
+    const std::size_t width_v =
+        n > first + offsets + 1 ? std::min(width, n - first - (offsets + 1)) : 0;
+    std::size_t next_offset = 1;  // the first offset no vector pass covered
+    if (width_v > 0) {
+        double* __restrict pxe = sc.place_x_end.data();
+        double* __restrict py = sc.place_y.data();
+        double* __restrict pye = sc.place_y_end.data();
+        std::uint8_t* __restrict live = sc.place_live.data();
+        std::uint8_t* __restrict near = sc.near.data();
+        const std::size_t span = width_v + offsets;
+#pragma omp simd
+        for (std::size_t c = 0; c < span; ++c) {
+            const std::uint32_t i = place_order[c];
+            pxe[c] = xe[i];
+            py[c] = y[i];
+            pye[c] = ye[i];
+        }
+        for (std::size_t c = 0; c < span; ++c) live[c] = resting[place_order[c]] == 0;
+        std::memset(near + width_v, 0, 8);  // the last word's flags past width_v
+        const double d2 = d * d, ends2 = end_margin * d * d;
+        const bool paper = paper_mode_;
+        double nearest = closest;
+        for (std::size_t o = 1; o <= offsets; ++o) {
+            next_offset = o + 1;
+            double remaining = 0.0;  // places with partners past o (a double: GCC 12)
+#pragma omp simd reduction(min : nearest) reduction(+ : remaining)
+            for (std::size_t c = 0; c < width_v; ++c) {
+                const std::size_t m = c + o;
+                const bool in_reach = place_key[m] <= hi[c];
+                const bool both = in_reach & (live[c] != 0) & (live[m] != 0);
+                const double dx = place_key[c] - place_key[m], dy = py[c] - py[m];
+                const double gap2 = dx * dx + dy * dy;
+                const bool overlapping = both & (place_key[m] - place_key[c] < d) & (gap2 < d2);
+                nearest = std::min(nearest, overlapping ? gap2 : inf);
+                const double lo_i = std::min(place_key[c], pxe[c]),
+                             hi_i = std::max(place_key[c], pxe[c]);
+                const double lo_j = std::min(place_key[m], pxe[m]),
+                             hi_j = std::max(place_key[m], pxe[m]);
+                const bool x_near = !(lo_j > hi_i + d) & !(lo_i > hi_j + d);
+                const bool y_near = !(std::min(py[m], pye[m]) > std::max(py[c], pye[c]) + d) &
+                                    !(std::min(py[c], pye[c]) > std::max(py[m], pye[m]) + d);
+                const double ex = pxe[c] - pxe[m], ey = pye[c] - pye[m];
+                const bool ends_near = !paper | (ex * ex + ey * ey < ends2);
+                near[c] = both & x_near & y_near & ends_near;
+                remaining += (live[c] != 0) & (place_key[m + 1] <= hi[c]) ? 1.0 : 0.0;
+            }
+            // The near places, eight flags at a time: most words are all zero.
+            std::size_t pairs = 0;
+            for (std::size_t c = 0; c < width_v; c += 8) {
+                std::uint64_t flags;
+                std::memcpy(&flags, near + c, sizeof flags);
+                for (; flags != 0; flags &= flags - 1)
+                    picked[pairs++] = std::uint32_t(c + std::size_t(__builtin_ctzll(flags)) / 8);
+            }
+            for (std::size_t q = 0; q < pairs; ++q)
+                schedule_pair(s, no_pairs_done, place_order[picked[q]], place_order[picked[q] + o],
+                              found);
+            if (remaining * 8.0 < double(width_v)) break;  // few: one at a time
+        }
+        closest = nearest;
+        // The places with partners past the last vector pass.
+        std::size_t rest = 0;
+        for (std::size_t c = 0; c < width_v; ++c) {
+            picked[rest] = std::uint32_t(c);
+            rest += (live[c] != 0) & (place_key[c + next_offset] <= hi[c]);
+        }
+        ++sc.chunks_by_offset;
+        sc.places_past_offsets += rest;
+        for (std::size_t q = 0; q < rest; ++q) {
+            const std::size_t k = first + picked[q];
+            broad_.sweep_from(k, hi[picked[q]], pair, k + next_offset);
+        }
+    }
+    return width_v;
+}
+
 double ContactScheduler::sweep_places(const ParticleArrays& s, std::size_t first, std::size_t last,
                                       double excursion, double upstream, Scratch& sc,
                                       std::vector<Candidate>& found) const {
@@ -571,9 +686,11 @@ double ContactScheduler::sweep_places(const ParticleArrays& s, std::size_t first
             broad_.sweep_pairs(first, last, window, limit, pair);
             return overlap();
         }
-        // The layer is dilute: most places have no one within reach ahead. A
-        // vector pass computes every reach, a branch-free pass picks the places
-        // whose next neighbour lies within it, and only those are swept.
+        // A vector pass computes every reach, and a branch-free pass picks the places
+        // whose next neighbour lies within it. In a dilute layer most places have no one
+        // within reach ahead, and only the picked ones are swept, one at a time. In a
+        // dense one (a quarter picked or more) the chunk goes by offset instead
+        // (sweep_by_offset): as a place at a time it took 28 % of a dense flow's step.
         double* __restrict hi = sc.reach_hi.data();
         std::uint32_t* __restrict picked = sc.picked.data();
         const std::size_t width = last - first;
@@ -597,9 +714,17 @@ double ContactScheduler::sweep_places(const ParticleArrays& s, std::size_t first
             picked[count] = std::uint32_t(k);
             count += broad_.next_key(k) <= hi[k - first];
         }
-        for (std::size_t c = 0; c < count; ++c)
-            if (!resting[order[picked[c]]])
-                broad_.sweep_from(picked[c], hi[picked[c] - first], pair);
+        if (4 * count < width || !sweep_by_offset_) {
+            for (std::size_t c = 0; c < count; ++c)
+                if (!resting[order[picked[c]]])
+                    broad_.sweep_from(picked[c], hi[picked[c] - first], pair);
+            return overlap();
+        }
+        const std::size_t swept = sweep_by_offset(s, first, width, sc, found, closest, pair);
+        // The last places of the order: their partners may be images.
+        for (std::size_t k = first + swept; k < last; ++k)
+            if (broad_.next_key(k) <= hi[k - first] && !resting[order[k]])
+                broad_.sweep_from(k, hi[k - first], pair);
         return overlap();
     }
     const double reach = d + excursion;
@@ -1158,7 +1283,7 @@ void ContactScheduler::clear_step(std::size_t n) {
     if (found_.size() < threads) found_.resize(threads);
     if (scratch_.size() < threads) {
         scratch_.resize(threads);
-        for (Scratch& sc : scratch_) sc.reach_hi.resize(kChunk), sc.picked.resize(kChunk);
+        for (Scratch& sc : scratch_) sc.size_for_chunks();
     }
     if (lanes_.size() < threads) lanes_.resize(threads);
     active_lanes_ = 1;

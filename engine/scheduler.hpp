@@ -95,6 +95,13 @@ class ContactScheduler {
     void storage_sorted() { broad_.renumber(); }
 
     const ContactCounters& counters() const { return counters_; }
+    // Whether the pair sweep takes its dense chunks by offset (default) or, like its dilute
+    // ones, one place at a time: the same pairs either way (Ratios/sweep_by_offset).
+    void set_sweep_by_offset(bool on) { sweep_by_offset_ = on; }
+    // How many chunks of places the pair sweep took by offset (dense chunks), and how many
+    // places it then swept one partner at a time past the vector passes (for the tests).
+    std::uint64_t chunks_swept_by_offset() const;
+    std::uint64_t places_swept_past_offsets() const;
     // Wall time spent on bed contacts and on pair contacts (broad phase included).
     double bed_seconds() const { return bed_seconds_; }
     double pair_seconds() const { return pair_seconds_; }
@@ -121,14 +128,30 @@ class ContactScheduler {
     static constexpr std::size_t kFuseMin = 262144;
 
   private:
+    // Partners sought by offset in vector passes (sweep_by_offset), at most this many
+    // places ahead of each place; farther ones one place at a time.
+    static constexpr std::size_t kSweepOffsets = 16;
     // Per thread, one chunk of places or particles: the sweep's reach and the places (or
     // particles) that a branch-free first pass picked out for the scalar work.
     struct Scratch {
         std::vector<double> reach_hi;
         std::vector<std::uint32_t> picked;
+        // What a pair test reads of the places [first, first + width + kSweepOffsets), in
+        // place order: the vector passes read them without gathers.
+        std::vector<double> place_x_end, place_y, place_y_end;
+        std::vector<std::uint8_t> place_live, near;
+        void size_for_chunks() {
+            reach_hi.resize(kChunk);
+            picked.resize(kChunk);
+            for (auto* a : {&place_x_end, &place_y, &place_y_end})
+                a->resize(kChunk + kSweepOffsets);
+            place_live.resize(kChunk + kSweepOffsets);
+            near.resize(kChunk + 8);  // whole words of flags (sweep_by_offset)
+        }
         // The largest x_start - x_end among the chords of this thread's chunks this step:
         // how far upstream a chord may start a partner's range (the sweep's reach).
         double upstream = 0.0;
+        std::uint64_t chunks_by_offset = 0, places_past_offsets = 0;  // sweep_by_offset
     };
     struct Candidate {
         double r;
@@ -327,6 +350,15 @@ class ContactScheduler {
     double sweep_places(const ParticleArrays& s, std::size_t first, std::size_t last,
                         double excursion, double upstream, Scratch& sc,
                         std::vector<Candidate>& found) const;
+    // The dense chunks' pairs of sweep_places, by offset, for the places [first, first +
+    // width) whose reach ends at sc.reach_hi[k - first]; `closest` takes the smallest
+    // squared gap of an overlapping pair; `pair(k, m, shift)` sweeps a place one partner
+    // at a time. Returns how many of the places it swept (all but the last few of the
+    // order, whose partners may be images).
+    template <class Pair>
+    std::size_t sweep_by_offset(const ParticleArrays& s, std::size_t first, std::size_t width,
+                                Scratch& sc, std::vector<Candidate>& found, double& closest,
+                                Pair&& pair) const;
     // Tile fusion: the tiles cut at begin_step (false: the step is not fused), one tile's
     // contacts, and at resolve() the tiles' events merged into one order.
     bool cut_tiles(const ParticleArrays& s);
@@ -355,6 +387,7 @@ class ContactScheduler {
     PeriodicX periodic_;
     BroadPhase broad_;
     bool bed_on_, pairs_on_, paper_mode_, dense_mode_;
+    bool sweep_by_offset_ = true;
     const Dynamics* dynamics_ = nullptr;
     double t0_ = 0, dt_ = 0;
 

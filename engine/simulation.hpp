@@ -65,6 +65,9 @@ class Engine {
     void set_storage_sort_interval(std::uint32_t steps);
     std::uint32_t storage_sort_interval() const { return storage_sort_interval_; }
     std::uint64_t storage_sorts() const { return storage_sorts_; }
+    // The pair sweep's dense chunks by offset (default) or one place at a time: the same
+    // run either way, at another speed (ContactScheduler::set_sweep_by_offset).
+    void set_sweep_by_offset(bool on) { scheduler_.set_sweep_by_offset(on); }
 
   private:
     // Moves every per-particle array into the broad phase's x order.

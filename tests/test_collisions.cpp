@@ -358,6 +358,45 @@ TEST(BroadPhase, SweepMeetsChordsGoingUpstream) {
     }
 }
 
+TEST(BroadPhase, SweepByOffsetGivesTheSameRunAsAllPairs) {
+    // Columns of grains stacked one above another: every place has partners within reach,
+    // as many places ahead as its column is high, so the dense chunks' vector passes by
+    // offset run, then their rest one partner at a time past the last pass, and the last
+    // places of the order meet images past x = L.
+    constexpr int columns = 12, per_column = 24;
+    for (const CollisionTiming timing : {CollisionTiming::paper, CollisionTiming::ordered}) {
+        const double length = columns * 4.0 * d;
+        Scene s = full_physics_group(columns * per_column, length, timing);
+        std::uint64_t draws = 0;
+        Stream rng{7, StreamDomain::placement, 0, &draws};
+        for (int c = 0; c < columns; ++c)
+            for (int k = 0; k < per_column; ++k) {
+                auto& p = s.particles.initial[std::size_t(c * per_column + k)];
+                p.x = length * (c + 0.5) / columns + 0.2 * d * rng.uniform(-1.0, 1.0);
+                p.y = d * (0.6 + 1.3 * k);
+                p.u = rng.uniform(0.3, 1.0);
+                p.v = rng.uniform(-0.2, 0.2);
+            }
+        Engine sweep(s, StreamDomain::particle, columns * per_column, length, false),
+            oracle(s, StreamDomain::particle, columns * per_column, length, true);
+        load(sweep, s);
+        load(oracle, s);
+        for (std::uint64_t step = 0; step < 60; ++step) {
+            sweep.step(step, true);
+            oracle.step(step, true);
+        }
+        EXPECT_GT(sweep.contacts().chunks_swept_by_offset(), 30u);
+        EXPECT_GT(sweep.contacts().places_swept_past_offsets(), 30u);
+        EXPECT_GT(sweep.contacts().counters().particle_collisions, 50u);
+        EXPECT_EQ(sweep.contacts().counters().particle_collisions,
+                  oracle.contacts().counters().particle_collisions);
+        EXPECT_EQ(sweep.contacts().counters().max_overlap,
+                  oracle.contacts().counters().max_overlap);
+        EXPECT_EQ(sweep.state().x, oracle.state().x);
+        EXPECT_EQ(sweep.state().v, oracle.state().v);
+    }
+}
+
 TEST(Group, CollisionsOffBehavesExactlyAsSingleRunsWithTheSameStreams) {
     Scene group = full_physics_group(6, 0.1, CollisionTiming::paper);
     group.effects.particle_collisions = false;
