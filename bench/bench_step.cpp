@@ -903,7 +903,7 @@ void register_all() {
             ->Iterations(iterations)
             ->UseRealTime();
 
-    for (const auto& [n, iterations] : {std::pair{10000, 100}, {100000, 10}})
+    for (const auto& [n, iterations] : {std::pair{10000, 100}, {100000, 10}, {1000000, 2}})
         benchmark::RegisterBenchmark("Ratios/sweep_by_offset", InterleavedSweepByOffset)
             ->Arg(n)
             ->Iterations(iterations)
