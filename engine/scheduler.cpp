@@ -34,6 +34,35 @@ void prefetch_particle(const ParticleArrays& s, std::uint32_t i) {
 [[gnu::always_inline]] inline double reach_ahead(double x_start, double x_end, double reach) {
     return std::max(x_start, x_end) + reach;
 }
+// One member of a pair the sweep tests: its sorted key (start x), its chord's end, and
+// the x range it sweeps.
+struct SweptSide {
+    double key, x_end, y, y_end, lo, hi;
+};
+// The sweep's tests of a pair of places within reach, b on its image `shift` ahead: the
+// x ranges come within d; for chords the swept heights too, and in paper timing
+// schedule_pair's end test, with a margin for its rounding (a filter only: schedule_pair
+// decides). `overlap_gap2` is the pair's squared gap when it overlaps at the start, else
+// inf. All are evaluated and joined without branches: each is a coin toss for the pairs
+// swept, and a mispredicted branch cost more than the rest of the test.
+[[gnu::always_inline]] inline bool swept_pair_near(const SweptSide& a, const SweptSide& b,
+                                                   double shift, bool live, bool chords, bool paper,
+                                                   double d, double& overlap_gap2) {
+    constexpr double end_margin = 1.0 + 1e-6;  // x + (x_end - x) is x_end to an ulp of x
+    const double dx = a.key - b.key - shift, dy = a.y - b.y;
+    const double gap2 = dx * dx + dy * dy;
+    const bool overlapping = live & (b.key + shift - a.key < d) & (gap2 < d * d);
+    overlap_gap2 = overlapping ? gap2 : std::numeric_limits<double>::infinity();
+    bool near = live & !(b.lo + shift > a.hi + d) & !(a.lo > b.hi + shift + d);
+    if (chords) {
+        const bool y_near = !(std::min(b.y, b.y_end) > std::max(a.y, a.y_end) + d) &
+                            !(std::min(a.y, a.y_end) > std::max(b.y, b.y_end) + d);
+        const double ex = a.x_end - b.x_end - shift, ey = a.y_end - b.y_end;
+        const bool ends_near = !paper | (ex * ex + ey * ey < end_margin * d * d);
+        near = near & y_near & ends_near;
+    }
+    return near;
+}
 // How far ahead of the particle being handled its successors are prefetched.
 constexpr std::size_t kPrefetchAhead = 6;
 }  // namespace
@@ -530,8 +559,6 @@ template <class Pair>
     // rest go one place at a time. The order in which pairs are found does not matter:
     // the candidates are ordered by (r, kind, numbers) alone.
     const double d = physics_.d;
-    constexpr double inf = std::numeric_limits<double>::infinity();
-    constexpr double end_margin = 1.0 + 1e-6;  // as sweep_places
     const PairSet no_pairs_done;
     const std::uint32_t* __restrict place_order = broad_.order().data() + first;
     const double* __restrict place_key = broad_.keys().data() + first;
@@ -564,7 +591,6 @@ template <class Pair>
         }
         for (std::size_t c = 0; c < span; ++c) live[c] = resting[place_order[c]] == 0;
         std::memset(near + width_v, 0, 8);  // the last word's flags past width_v
-        const double d2 = d * d, ends2 = end_margin * d * d;
         const bool paper = paper_mode_;
         double nearest = closest;
         for (std::size_t o = 1; o <= offsets; ++o) {
@@ -575,20 +601,21 @@ template <class Pair>
                 const std::size_t m = c + o;
                 const bool in_reach = place_key[m] <= hi[c];
                 const bool both = in_reach & (live[c] != 0) & (live[m] != 0);
-                const double dx = place_key[c] - place_key[m], dy = py[c] - py[m];
-                const double gap2 = dx * dx + dy * dy;
-                const bool overlapping = both & (place_key[m] - place_key[c] < d) & (gap2 < d2);
-                nearest = std::min(nearest, overlapping ? gap2 : inf);
-                const double lo_i = std::min(place_key[c], pxe[c]),
-                             hi_i = std::max(place_key[c], pxe[c]);
-                const double lo_j = std::min(place_key[m], pxe[m]),
-                             hi_j = std::max(place_key[m], pxe[m]);
-                const bool x_near = !(lo_j > hi_i + d) & !(lo_i > hi_j + d);
-                const bool y_near = !(std::min(py[m], pye[m]) > std::max(py[c], pye[c]) + d) &
-                                    !(std::min(py[c], pye[c]) > std::max(py[m], pye[m]) + d);
-                const double ex = pxe[c] - pxe[m], ey = pye[c] - pye[m];
-                const bool ends_near = !paper | (ex * ex + ey * ey < ends2);
-                near[c] = both & x_near & y_near & ends_near;
+                const SweptSide a{place_key[c],
+                                  pxe[c],
+                                  py[c],
+                                  pye[c],
+                                  std::min(place_key[c], pxe[c]),
+                                  std::max(place_key[c], pxe[c])};
+                const SweptSide b{place_key[m],
+                                  pxe[m],
+                                  py[m],
+                                  pye[m],
+                                  std::min(place_key[m], pxe[m]),
+                                  std::max(place_key[m], pxe[m])};
+                double gap2;
+                near[c] = swept_pair_near(a, b, 0.0, both, true, paper, d, gap2);
+                nearest = std::min(nearest, gap2);
                 remaining += (live[c] != 0) & (place_key[m + 1] <= hi[c]) ? 1.0 : 0.0;
             }
             // The near places, eight flags at a time: most words are all zero.
@@ -639,30 +666,18 @@ double ContactScheduler::sweep_places(const ParticleArrays& s, std::size_t first
     const double* __restrict y = s.y.data();
     const double* __restrict ye = s.y_end.data();
     const std::uint8_t* __restrict resting = s.resting.data();
-    constexpr double end_margin = 1.0 + 1e-6;  // x + (x_end - x) is x_end to an ulp of x
     // A pair of places within reach, with its particles' swept x ranges: the residual
-    // overlap at the start, then the candidate's tests. The x ranges, on the nearest
-    // image, come within d; for chords the swept heights too, and in paper timing
-    // schedule_pair's end test, with a margin for its rounding (a filter only:
-    // schedule_pair decides). All are evaluated and joined without branches: each is
-    // a coin toss for the pairs swept, and a mispredicted branch cost more than the
-    // rest of the test. Resting particles are no one's partners.
+    // overlap at the start, then the candidate's tests (swept_pair_near). Resting
+    // particles are no one's partners.
     const auto visit = [&](std::size_t k, std::size_t m, double shift, double lo_i, double hi_i,
                            double lo_j, double hi_j, bool chords) __attribute__((always_inline)) {
         const std::uint32_t i = order[k], j = order[m];
         const bool live = (resting[i] | resting[j]) == 0;
-        const double dx = keys[k] - keys[m] - shift, dy = y[i] - y[j];
-        const double gap2 = dx * dx + dy * dy;
-        const bool overlapping = live & (keys[m] + shift - keys[k] < d) & (gap2 < d * d);
-        closest = std::min(closest, overlapping ? gap2 : inf);
-        bool near = live & !(lo_j + shift > hi_i + d) & !(lo_i > hi_j + shift + d);
-        if (chords) {
-            const bool y_near = !(std::min(y[j], ye[j]) > std::max(y[i], ye[i]) + d) &
-                                !(std::min(y[i], ye[i]) > std::max(y[j], ye[j]) + d);
-            const double ex = xe[i] - xe[j] - shift, ey = ye[i] - ye[j];
-            const bool ends_near = !paper_mode_ | (ex * ex + ey * ey < end_margin * d * d);
-            near = near & y_near & ends_near;
-        }
+        double gap2;
+        const bool near = swept_pair_near(SweptSide{keys[k], xe[i], y[i], ye[i], lo_i, hi_i},
+                                          SweptSide{keys[m], xe[j], y[j], ye[j], lo_j, hi_j}, shift,
+                                          live, chords, paper_mode_, d, gap2);
+        closest = std::min(closest, gap2);
         if (near) schedule_pair(s, no_pairs_done, i, j, found);
     };
     if (!dense_mode_) {

@@ -303,10 +303,11 @@ std::vector<BenchTarget> bench_targets(const Bench& b) {
                               pow10(n)),
                   "Ratios/storage_sort", n, "sorted_to_unsorted", "sorted_per_s", "unsorted_per_s",
                   "— (engine/storage_order.hpp)", std::nullopt);
-    t.counter("Dense flow: the pair sweep by offset against one place at a time, N = "
-              "10<sup>5</sup>, interleaved (throughput)",
-              "Ratios/sweep_by_offset", kN5, "by_offset_to_by_place", "by_offset_per_s",
-              "by_place_per_s", "— (the same run; engine/scheduler.cpp)", std::nullopt);
+    t.counter(
+        "Dense flow: the pair sweep by offset against one place at a time, N = "
+        "10<sup>5</sup>, interleaved (throughput)",
+        "Ratios/sweep_by_offset", kN5, "by_offset_to_by_place", "by_offset_per_s", "by_place_per_s",
+        "— (the same run; engine/scheduler.cpp)", std::nullopt);
     {
         const BenchRow* d = b.find("Step/dense", kN5);
         std::string note;
