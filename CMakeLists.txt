@@ -36,7 +36,8 @@ find_package(yaml-cpp REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C CXX)
 find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
-find_package(OpenMP)
+# The thread tests would pass vacuously on one thread: OpenMP is required.
+find_package(OpenMP REQUIRED)
 
 execute_process(COMMAND git describe --always --dirty --tags
                 WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
@@ -46,6 +47,7 @@ if(NOT BEDLOAD_GIT_VERSION)
   set(BEDLOAD_GIT_VERSION "unknown")
 endif()
 
+add_subdirectory(core)
 add_subdirectory(engine)
 add_subdirectory(app)
 if(EXISTS ${CMAKE_SOURCE_DIR}/render/CMakeLists.txt)

@@ -5,7 +5,7 @@
 #include <filesystem>
 
 #include "app/commands.hpp"
-#include "engine/physics.hpp"
+#include "core/physics.hpp"
 
 namespace bedload::app {
 

@@ -11,7 +11,7 @@
 #include "app/json_file.hpp"
 #include "app/strict_yaml.hpp"
 #include "app/study.hpp"
-#include "engine/physics.hpp"
+#include "core/physics.hpp"
 #include "engine/simulation.hpp"
 
 namespace bedload::app {

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/scene.hpp"
+#include "core/scene.hpp"
 
 namespace bedload::app {
 

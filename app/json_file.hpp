@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "engine/scene.hpp"
+#include "core/scene.hpp"
 
 namespace bedload::app {
 

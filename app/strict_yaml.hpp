@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/scene.hpp"
+#include "core/scene.hpp"
 
 namespace bedload::app {
 

@@ -17,7 +17,7 @@
 
 #include "app/json_file.hpp"
 #include "app/strict_yaml.hpp"
-#include "engine/physics.hpp"
+#include "core/physics.hpp"
 #include "engine/rng.hpp"
 #include "engine/simulation.hpp"
 

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/scene.hpp"
+#include "core/scene.hpp"
 #include "engine/simulation.hpp"
 
 namespace bedload::app {

@@ -56,7 +56,7 @@
 #include "bench/alloc_counter.hpp"
 #include "engine/rng.hpp"
 #include "engine/run_file.hpp"
-#include "engine/simd_math.hpp"
+#include "core/simd_math.hpp"
 #include "engine/simulation.hpp"
 
 #ifdef _OPENMP
@@ -317,7 +317,7 @@ void step_benchmark(benchmark::State& state, const Variant& v, int threads) {
 }
 
 // ---- The bare kernel: RK4 with log-law drag and gravity, structure of arrays, no contacts.
-// Same equations as engine/forces.hpp and engine/flow.hpp: a = k (U(y) - u, -v) - (0, g'),
+// Same equations as engine/forces.hpp and core/flow.hpp: a = k (U(y) - u, -v) - (0, g'),
 // k = a|w| + b, U(y) = (u*/kappa) ln(30 (y - y0)/ks), 0 where 30 (y - y0)/ks <= 1: written as
 // ln(max(arg, 1)) so that the loop has no branch and calls the vector log.
 // Like the engine's kernel it reads the start-of-step state and writes the end-of-step

@@ -5,8 +5,8 @@
 #pragma once
 #include <cmath>
 
-#include "engine/physics.hpp"
-#include "engine/simd_math.hpp"
+#include "core/physics.hpp"
+#include "core/simd_math.hpp"
 #include "engine/state.hpp"
 
 namespace bedload::handwritten {

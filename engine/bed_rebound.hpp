@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "engine/rng.hpp"
-#include "engine/scene.hpp"
+#include "core/scene.hpp"
 #include "engine/segment.hpp"
 
 namespace bedload {

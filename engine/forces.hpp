@@ -4,7 +4,7 @@
 #pragma once
 #include <cmath>
 
-#include "engine/physics.hpp"
+#include "core/physics.hpp"
 
 namespace bedload {
 

@@ -5,7 +5,7 @@
 
 #include "engine/forces.hpp"
 #include "engine/parallel.hpp"
-#include "engine/simd_math.hpp"
+#include "core/simd_math.hpp"
 
 namespace bedload {
 

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "engine/dense_output.hpp"
-#include "engine/scene.hpp"
+#include "core/scene.hpp"
 #include "engine/state.hpp"
 
 namespace bedload {

@@ -9,7 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "engine/physics.hpp"
+#include "core/physics.hpp"
 #include "engine/simulation.hpp"
 #include "engine/statistics.hpp"
 

@@ -20,7 +20,7 @@
 #include "engine/events.hpp"
 #include "engine/integrator.hpp"
 #include "engine/pair_set.hpp"
-#include "engine/physics.hpp"
+#include "core/physics.hpp"
 #include "engine/state.hpp"
 
 namespace bedload {

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "engine/integrator.hpp"
-#include "engine/physics.hpp"
+#include "core/physics.hpp"
 #include "engine/scheduler.hpp"
 #include "engine/statistics.hpp"
 #include "engine/storage_order.hpp"

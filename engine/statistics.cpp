@@ -4,9 +4,9 @@
 #include <cmath>
 
 #include "engine/parallel.hpp"
-#include "engine/physics.hpp"
+#include "core/physics.hpp"
 #include "engine/prefetch.hpp"
-#include "engine/simd_math.hpp"
+#include "core/simd_math.hpp"
 
 namespace bedload {
 

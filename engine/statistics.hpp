@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "engine/events.hpp"
-#include "engine/scene.hpp"
+#include "core/scene.hpp"
 #include "engine/state.hpp"
 
 namespace bedload {

@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "engine/rng.hpp"
-#include "engine/scene.hpp"
+#include "core/scene.hpp"
 #include "engine/state.hpp"
 
 namespace bedload {

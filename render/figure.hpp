@@ -6,7 +6,7 @@
 #include <utility>
 #include <vector>
 
-#include "engine/scene.hpp"
+#include "core/scene.hpp"
 #include "render/painter.hpp"
 
 namespace bedload::render {

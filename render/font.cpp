@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <filesystem>
 
-#include "engine/scene.hpp"
+#include "core/scene.hpp"
 
 namespace bedload::render {
 

@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <memory>
 
-#include "engine/scene.hpp"
+#include "core/scene.hpp"
 
 namespace bedload::render {
 

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "engine/run_file.hpp"
-#include "engine/scene.hpp"
+#include "core/scene.hpp"
 
 namespace bedload::render {
 

@@ -15,7 +15,7 @@
 #include <fstream>
 #include <vector>
 
-#include "engine/scene.hpp"
+#include "core/scene.hpp"
 
 extern char** environ;
 

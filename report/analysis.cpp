@@ -6,7 +6,7 @@
 #include <array>
 #include <numeric>
 
-#include "engine/physics.hpp"
+#include "core/physics.hpp"
 
 namespace bedload::report {
 

@@ -4,7 +4,7 @@
 
 #include <sstream>
 
-#include "engine/scene.hpp"
+#include "core/scene.hpp"
 #include "report/svg.hpp"
 
 namespace bedload::report {

@@ -6,7 +6,7 @@
 #include <map>
 #include <set>
 
-#include "engine/physics.hpp"
+#include "core/physics.hpp"
 #include "report/bench_targets.hpp"
 
 namespace bedload::report {

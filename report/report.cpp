@@ -12,7 +12,7 @@
 #include <sstream>
 #include <thread>
 
-#include "engine/physics.hpp"
+#include "core/physics.hpp"
 #include "report/analysis.hpp"
 #include "report/bench_targets.hpp"
 #include "report/checks.hpp"

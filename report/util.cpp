@@ -16,7 +16,7 @@
 #include <map>
 #include <sstream>
 
-#include "engine/scene.hpp"
+#include "core/scene.hpp"
 
 namespace bedload::report {
 

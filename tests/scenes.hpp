@@ -3,7 +3,7 @@
 #include <utility>
 #include <vector>
 
-#include "engine/scene.hpp"
+#include "core/scene.hpp"
 
 namespace bedload::test {
 

@@ -8,9 +8,9 @@
 #include <nlohmann/json.hpp>
 #include <regex>
 
-#include "engine/physics.hpp"
+#include "core/physics.hpp"
 #include "engine/run_file.hpp"
-#include "engine/scene.hpp"
+#include "core/scene.hpp"
 #include "test_util.hpp"
 
 using namespace bedload;

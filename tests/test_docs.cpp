@@ -1,6 +1,6 @@
 // docs/scene.md documents every scene key (spec 4: "Every key is documented in the
 // repo"), with the defaults the code really has. The test reads the keys two ways:
-// from what engine/scene.cpp's parser asks for, and from the effective scene that
+// from what core/scene.cpp's parser asks for, and from the effective scene that
 // emit_scene writes; each must be in the doc, and each documented key must exist.
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
@@ -10,7 +10,7 @@
 #include <set>
 #include <string>
 
-#include "engine/scene.hpp"
+#include "core/scene.hpp"
 #include "test_util.hpp"
 
 using namespace bedload;
@@ -49,12 +49,12 @@ std::map<std::string, std::string> emitted_keys(const Scene& s) {
     return out;
 }
 
-// The keys engine/scene.cpp's parser reads: `top.<reader>("key")` at the top level,
+// The keys core/scene.cpp's parser reads: `top.<reader>("key")` at the top level,
 // (any reader: number, choice<...>, number_list, present...),
 // `f.<reader>("key")` inside the section of the last `top.child("section")`, and
 // `p.<reader>("key")` inside an item of `particles.initial`.
 std::set<std::string> parsed_keys() {
-    const std::string src = test::read_text((test::kSource / "engine" / "scene.cpp").string());
+    const std::string src = test::read_text((test::kSource / "core" / "scene.cpp").string());
     const std::regex call(R"re(\b(top|f|p)\.(\w+)(<\w+>)?\(\s*"(\w+)")re");
     std::set<std::string> keys;
     std::string section;
@@ -117,7 +117,7 @@ bool same_value(const std::string& a, const std::string& b) {
 TEST(SceneDoc, EveryKeyTheParserReadsIsDocumented) {
     const std::string text = doc();
     const auto keys = parsed_keys();
-    ASSERT_GE(keys.size(), 70u) << "the scan of engine/scene.cpp found too few keys";
+    ASSERT_GE(keys.size(), 70u) << "the scan of core/scene.cpp found too few keys";
     for (const auto& key : keys) {
         if (key.rfind("particles.initial[].", 0) == 0) {
             EXPECT_NE(text.find("`{x, y, u, v}`"), std::string::npos);
@@ -125,7 +125,7 @@ TEST(SceneDoc, EveryKeyTheParserReadsIsDocumented) {
             continue;
         }
         EXPECT_NE(text.find("| `" + key + "` |"), std::string::npos)
-            << key << " is parsed in engine/scene.cpp but has no row in docs/scene.md";
+            << key << " is parsed in core/scene.cpp but has no row in docs/scene.md";
     }
 }
 

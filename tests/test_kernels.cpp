@@ -7,8 +7,8 @@
 
 #include "engine/integrator.hpp"
 #include "engine/parallel.hpp"
-#include "engine/physics.hpp"
-#include "engine/simd_math.hpp"
+#include "core/physics.hpp"
+#include "core/simd_math.hpp"
 
 using namespace bedload;
 

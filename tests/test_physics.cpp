@@ -6,7 +6,7 @@
 #include "engine/bed_rebound.hpp"
 #include "engine/forces.hpp"
 #include "engine/integrator.hpp"
-#include "engine/physics.hpp"
+#include "core/physics.hpp"
 #include "engine/simulation.hpp"
 
 using namespace bedload;

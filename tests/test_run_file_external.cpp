@@ -8,7 +8,7 @@
 #include <regex>
 
 #include "engine/run_file.hpp"
-#include "engine/scene.hpp"
+#include "core/scene.hpp"
 #include "test_util.hpp"
 
 using namespace bedload;

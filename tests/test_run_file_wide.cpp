@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <string>
 
-#include "engine/physics.hpp"
+#include "core/physics.hpp"
 #include "engine/run_file.hpp"
 #include "engine/statistics.hpp"
 #include "test_util.hpp"

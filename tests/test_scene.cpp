@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/scene.hpp"
+#include "core/scene.hpp"
 #include "test_util.hpp"
 
 using namespace bedload;

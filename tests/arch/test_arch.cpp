@@ -28,7 +28,7 @@
 
 #include "engine/rng.hpp"
 #include "engine/run_file.hpp"
-#include "engine/scene.hpp"
+#include "core/scene.hpp"
 #include "tests/test_util.hpp"
 
 namespace fs = std::filesystem;

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "engine/simd_math.hpp"
+#include "core/simd_math.hpp"
 
 namespace bedload {
 

@@ -2,8 +2,8 @@
 #pragma once
 #include <cmath>
 
-#include "engine/flow.hpp"
-#include "engine/scene.hpp"
+#include "core/flow.hpp"
+#include "core/scene.hpp"
 
 namespace bedload {
 

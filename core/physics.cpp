@@ -1,4 +1,4 @@
-#include "engine/physics.hpp"
+#include "core/physics.hpp"
 
 namespace bedload {
 

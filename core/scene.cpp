@@ -1,4 +1,4 @@
-#include "engine/scene.hpp"
+#include "core/scene.hpp"
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>

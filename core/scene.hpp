@@ -7,12 +7,9 @@
 #include <string>
 #include <vector>
 
-namespace bedload {
+#include "core/error.hpp"
 
-// A one-line user-facing error (bad input, impossible value, unwritable path).
-struct InputError : std::runtime_error {
-    using std::runtime_error::runtime_error;
-};
+namespace bedload {
 
 enum class Mode { single, group };
 enum class BedModel { geometric, uniform, sequence };

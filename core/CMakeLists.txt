@@ -1,0 +1,8 @@
+# What every stage shares: the scene and its strict loader, the error users see, the
+# model's constants and derived quantities, the log law. No simulation here: render and
+# report link this library (and the run-file reader), never the engine.
+file(GLOB BEDLOAD_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(bedload_core STATIC ${BEDLOAD_CORE_SOURCES})
+target_include_directories(bedload_core PUBLIC ${CMAKE_SOURCE_DIR})
+target_compile_definitions(bedload_core PUBLIC BEDLOAD_VERSION="${PROJECT_VERSION}+${BEDLOAD_GIT_VERSION}")
+target_link_libraries(bedload_core PUBLIC bedload_flags yaml-cpp fmt::fmt OpenMP::OpenMP_CXX)
