@@ -4,7 +4,6 @@
 
 #include "app/commands.hpp"
 
-#ifdef BEDLOAD_HAS_render
 #include "render/render.hpp"
 
 namespace bedload::app {
@@ -125,5 +124,3 @@ void register_render(CLI::App& app) {
 }
 
 }  // namespace bedload::app
-
-#endif  // BEDLOAD_HAS_render

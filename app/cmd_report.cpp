@@ -1,6 +1,5 @@
 // bedload report --single RUN.h5 --group RUN.h5 [--media DIR] [--study DIR] [--sweep DIR]
-//                [--checks JSON] [--bench JSON] -o DIR   (spec 4; the library is in report/)
-#ifdef BEDLOAD_HAS_report
+//                [--checks JSON] [--bench JSON] -o DIR   (docs/report.md; the library is in report/)
 #include <fmt/format.h>
 
 #include <stdexcept>
@@ -53,4 +52,3 @@ void register_report(CLI::App& app) {
 }
 
 }  // namespace bedload::app
-#endif

@@ -9,9 +9,7 @@
 #include "engine/run_file.hpp"
 #include "engine/simulation.hpp"
 
-#ifdef _OPENMP
 #include <omp.h>
-#endif
 
 namespace bedload::app {
 
@@ -49,9 +47,7 @@ void register_run(CLI::App& app) {
         } else {
             scene = load_scene_file(opts->input, opts->overrides);
         }
-#ifdef _OPENMP
         if (opts->threads > 0) omp_set_num_threads(opts->threads);
-#endif
         RunFileWriter writer(opts->output);  // fails here, before the run, if unwritable
         writer.watch_interrupt(&g_interrupt);
         std::signal(SIGINT, on_signal);

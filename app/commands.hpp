@@ -1,4 +1,4 @@
-// The subcommands of `bedload` (spec 4). Each registers itself on the CLI11 app.
+// The subcommands of `bedload` (README.md). Each registers itself on the CLI11 app.
 #pragma once
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -10,12 +10,10 @@ void register_run(CLI::App& app);
 void register_validate(CLI::App& app);
 void register_inspect(CLI::App& app);
 void register_study(CLI::App& app);
-#ifdef BEDLOAD_HAS_render
 void register_render(CLI::App& app);
-#endif
-void register_report(CLI::App& app);  // when report/ is built (BEDLOAD_HAS_report)
+void register_report(CLI::App& app);
 
-// The `inspect` JSON object of a run file (the contract of spec 4).
+// The `inspect` JSON object of a run file (README.md, `inspect`).
 nlohmann::ordered_json inspect_json(const std::string& run_path);
 
 // A progress bar on stderr, drawn only when stderr is a terminal.

@@ -1,4 +1,4 @@
-// bedload: simulate, render and report bed-load saltation (spec 4).
+// bedload: simulate, render and report bed-load saltation (README.md lists the subcommands).
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
@@ -15,12 +15,8 @@ int main(int argc, char** argv) {
     bedload::app::register_validate(app);
     bedload::app::register_inspect(app);
     bedload::app::register_study(app);
-#ifdef BEDLOAD_HAS_render
     bedload::app::register_render(app);
-#endif
-#ifdef BEDLOAD_HAS_report
     bedload::app::register_report(app);
-#endif
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

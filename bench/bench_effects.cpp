@@ -1,4 +1,4 @@
-// Effects benchmark (issue 6, spec 2.3): what each effect costs, and that a disabled
+// Effects benchmark: what each effect costs, and that a disabled
 // effect costs nothing. Items per second = particle-steps per second.
 //  - Kernel/<forces>/{templated,handwritten}/N: the force-and-RK4 kernel the engine
 //    selects for an effect set, side by side with a hand-written kernel of a build that
@@ -18,32 +18,22 @@
 #include "engine/integrator.hpp"
 #include "engine/rng.hpp"
 #include "engine/simulation.hpp"
+#include "tests/fixtures/table1_group.hpp"
 
-#ifdef _OPENMP
 #include <omp.h>
-#endif
 
 using namespace bedload;
 
 namespace {
 
-constexpr double kD = 0.004;
-
-// N particles at the table-1 density (8 per 0.21 m), saltating states between 0.6 d and 6 d.
+// The table-1 group of N particles (tests/fixtures/table1_group.hpp), saltating starts
+// evenly spaced in x.
 Scene group_of(int n) {
-    Scene s;
-    s.mode = Mode::group;
-    s.flow.tau_star = 0.16;
-    s.effects.particle_collisions = s.effects.periodic_x = true;
-    s.numerics.collision_timing = CollisionTiming::paper;
-    const double length = n / (8 / 0.21);
-    s.domain.length = length;
-    s.particles.count = n;
-    std::uint64_t draws = 0;
-    Stream rng{11, StreamDomain::placement, 0, &draws};
+    Scene s = fixture::table1_group(n);
+    const double length = *s.domain.length;
     for (int i = 0; i < n; ++i)
-        s.particles.initial.push_back({length * (i + 0.5) / n, kD * rng.uniform(0.6, 6.0),
-                                       rng.uniform(0.5, 1.1), rng.uniform(-0.3, 0.3)});
+        s.particles.initial.push_back(
+            fixture::saltating_start(11, std::uint64_t(i), length * (i + 0.5) / n));
     return s;
 }
 
@@ -60,7 +50,6 @@ void load(Engine& e, const Scene& s) {
 // Every benchmark here runs on one thread: the engine's kernel would otherwise spread
 // over OpenMP threads for large N, and the comparison is of the code.
 struct OneThread {
-#ifdef _OPENMP
     int saved = omp_get_max_threads();
     OneThread() {
         omp_set_num_threads(1);
@@ -68,7 +57,6 @@ struct OneThread {
     ~OneThread() {
         omp_set_num_threads(saved);
     }
-#endif
 };
 
 void step_benchmark(benchmark::State& state, const std::function<void(Effects&)>& change) {

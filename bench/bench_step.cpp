@@ -58,18 +58,17 @@
 #include "engine/run_file.hpp"
 #include "core/simd_math.hpp"
 #include "engine/simulation.hpp"
+#include "tests/fixtures/table1_group.hpp"
 
-#ifdef _OPENMP
 #include <omp.h>
-#endif
 
 using namespace bedload;
 
 namespace {
 
-constexpr double kD = 0.004;                   // grain diameter [m] (table 1)
-constexpr double kTable1Density = 8 / 0.2123;  // particles per metre: table 1's 8 in L = 0.2123 m
-constexpr double kDenseFactor = 10;            // configs/dense_bed_load.yaml: ~10x table 1
+using fixture::kDenseFactor;
+using fixture::kTable1Density;
+constexpr double kD = fixture::kGrainDiameter;
 constexpr std::uint64_t kSpinUpSteps = 50;     // 0.1 s at dt = 0.002 s, before any timing
 // A variant whose first step, extrapolated from the two smaller N measured before it, would
 // take longer than this is skipped with a message (e.g. an O(N^2) sort of an unsorted start).
@@ -82,16 +81,11 @@ double seconds_since(Clock::time_point t0) {
 }
 
 int cores() {
-#ifdef _OPENMP
     return omp_get_num_procs();
-#else
-    return int(std::max(1u, std::thread::hardware_concurrency()));
-#endif
 }
 
 // Sets the OpenMP thread count for a scope.
 struct Threads {
-#ifdef _OPENMP
     int saved = omp_get_max_threads();
     explicit Threads(int n) {
         omp_set_num_threads(n);
@@ -99,9 +93,6 @@ struct Threads {
     ~Threads() {
         omp_set_num_threads(saved);
     }
-#else
-    explicit Threads(int) {}
-#endif
 };
 
 // ---- Scenes and initial states
@@ -117,22 +108,10 @@ struct Variant {
     double density() const { return kTable1Density * (dense ? kDenseFactor : 1.0); }
 };
 
-// A group at `density` particles per metre, N particles, the table-1 group's physics
-// (configs/table1_group.yaml: the defaults of Scene plus collisions and periodic x); dense:
-// u* = sqrt((s - 1) g d) = 0.2506 m/s, tau* = 1 (configs/dense_bed_load.yaml).
+// The table-1 group of N particles, or the dense flow (tests/fixtures/table1_group.hpp).
 Scene group_scene(int n, const Variant& v) {
-    Scene s;
-    s.mode = Mode::group;
+    Scene s = v.dense ? fixture::dense_group(n, v.timing) : fixture::table1_group(n, v.timing);
     s.name = "bench-" + v.family;
-    s.flow.tau_star = 0.16;
-    if (v.dense) {
-        s.flow.u_star = 0.2506;
-        s.flow.tau_star = 1.0;
-    }
-    s.effects.particle_collisions = s.effects.periodic_x = true;
-    s.numerics.collision_timing = v.timing;
-    s.domain.length = n / v.density();
-    s.particles.count = n;
     return s;
 }
 
@@ -146,11 +125,8 @@ int layers_for(double density) {
 InitialState slot_state(std::size_t k, std::size_t n, double length, int layers) {
     const std::size_t columns = (n + std::size_t(layers) - 1) / std::size_t(layers);
     const std::size_t col = k / std::size_t(layers), layer = k % std::size_t(layers);
-    const auto r = [&](std::uint64_t j) { return random_at(kSeed, StreamDomain::placement, k, j); };
     const double x = length * (double(col) + 0.5) / double(columns);
-    const double y =
-        layers == 1 ? kD * (0.6 + 5.4 * r(0)) : kD * (0.6 + 1.2 * double(layer) + 0.2 * r(0));
-    return {x, y, 0.5 + 0.6 * r(1), -0.3 + 0.6 * r(2)};
+    return fixture::saltating_start(kSeed, k, x, layers, int(layer));
 }
 
 // Which x slot each particle index takes: the identity, or a deterministic shuffle
@@ -171,13 +147,8 @@ void load(ParticleArrays& st, const Scene& s, const Variant& v,
           const std::vector<std::uint32_t>& slot) {
     const std::size_t n = st.size();
     const int layers = layers_for(v.density());
-    for (std::size_t i = 0; i < n; ++i) {
-        const InitialState p = slot_state(slot[i], n, *s.domain.length, layers);
-        st.x[i] = p.x;
-        st.y[i] = p.y;
-        st.u[i] = p.u;
-        st.v[i] = p.v;
-    }
+    for (std::size_t i = 0; i < n; ++i)
+        fixture::place(st, i, slot_state(slot[i], n, *s.domain.length, layers));
 }
 
 // ---- Spun-up engines, shared by benchmarks of the same setup (one kept at a time)
@@ -426,7 +397,6 @@ constexpr int kInterleavedBlock = 10;  // steps per block
 // over one at N = 1e5 read up to 1.9 in the first and 1.24-1.6 in the second, while the
 // bare kernel kept 1.9-2.0 (docs/bench.md). NaN without two threads.
 double core_round_trip_ns() {
-#ifdef _OPENMP
     if (cores() < 2) return std::nan("");
     constexpr int kTrips = 20000;
     std::atomic<int> flag{0};
@@ -451,9 +421,6 @@ double core_round_trip_ns() {
         }
     }
     return ns;
-#else
-    return std::nan("");
-#endif
 }
 
 void InterleavedRatios(benchmark::State& state) {

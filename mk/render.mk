@@ -1,4 +1,4 @@
-# The render stage (issue 4): the group run's snapshot strip (fig. 6), movie and poster,
+# The render stage (docs/render.md): the group run's snapshot strip (fig. 6), movie and poster,
 # drawn from its run file; re-rendering never re-runs. Outputs appear only when complete.
 GROUP_DIR := $(OUT)/table1_group
 

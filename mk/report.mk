@@ -1,22 +1,21 @@
-# The validation report (spec 4, issue 5) and `make nightly`.
+# The validation report (docs/report.md) and `make nightly`.
 #
 #   make          ... -> out/report/index.html and out/report/report.pdf, from the two table-1
-#                 runs, with the renderer's strip, movie and poster when its rules exist.
+#                 runs, with the renderer's strip, movie and poster.
 #   make nightly  long runs, the sensitivity sweeps (out/sweep/), the hard-case suite
-#                 (out/checks.json) and the accuracy study (out/study/) when their rules
-#                 exist, and the full report in out/nightly/. Exits non-zero when any check
-#                 in the report fails, so a nightly CI job can gate on it.
+#                 (out/checks.json), the accuracy study (out/study/) and the full report in
+#                 out/nightly/. Exits non-zero when any check in the report fails, so a
+#                 nightly CI job can gate on it.
 
 REPORT_DIR := $(OUT)/report
 NIGHTLY_DIR := $(OUT)/nightly
 
-# The renderer's outputs (spec 4 fixes their names), only once its rules exist.
-REPORT_MEDIA := $(if $(wildcard mk/render.mk),$(addprefix $(OUT)/table1_group/,strip.png movie.mp4 poster.png))
-REPORT_MEDIA_FLAG := $(if $(REPORT_MEDIA),--media $(OUT)/table1_group)
+# The renderer's outputs (mk/render.mk), under the fixed names the report looks for.
+REPORT_MEDIA := $(addprefix $(OUT)/table1_group/,strip.png movie.mp4 poster.png)
 
 $(REPORT_DIR)/index.html $(REPORT_DIR)/report.pdf &: $(RUNS) $(REPORT_MEDIA) $(BIN)
 	$(BIN) report --single $(OUT)/table1_single/run.h5 --group $(OUT)/table1_group/run.h5 \
-	  $(REPORT_MEDIA_FLAG) -o $(REPORT_DIR)
+	  --media $(OUT)/table1_group -o $(REPORT_DIR)
 
 PIPELINE += $(REPORT_DIR)/index.html $(REPORT_DIR)/report.pdf
 
@@ -30,15 +29,13 @@ $(OUT)/long/%/run.h5: configs/%.yaml $(BIN)
 	@mkdir -p $(@D)
 	$(BIN) run $< -o $@ $(LONG_SET)
 
-# The long group run's own strip, movie and poster (beside the movie), once the renderer exists.
-LONG_MEDIA := $(if $(wildcard mk/render.mk),$(addprefix $(OUT)/long/table1_group/,strip.png movie.mp4 poster.png))
-ifneq ($(LONG_MEDIA),)
+# The long group run's own strip, movie and poster (beside the movie).
+LONG_MEDIA := $(addprefix $(OUT)/long/table1_group/,strip.png movie.mp4 poster.png)
 $(LONG_MEDIA) &: $(OUT)/long/table1_group/run.h5 $(BIN)
 	$(BIN) render $< --strip $(OUT)/long/table1_group/strip.png --movie $(OUT)/long/table1_group/movie.mp4
-endif
 
-# Sensitivity sweeps: each assumed value of spec 1.7 varied on its own, low and high, on the
-# group case. A point is KEY@VALUE; its run file is out/sweep/KEY@VALUE.h5.
+# Sensitivity sweeps: each value the paper does not give (an assumption, docs/scene.md)
+# varied on its own, low and high, on the group case. A point is KEY@VALUE; its run file is out/sweep/KEY@VALUE.h5.
 SWEEP_POINTS := bed.e@0.65 bed.e@0.85 bed.f@0.55 bed.f@0.75 \
   particles.e_p@0.8 particles.e_p@1.0 particles.f_p@0.7 particles.f_p@0.9 \
   particles.pickup_v_ustar@1.5 particles.pickup_v_ustar@2.5 \
@@ -61,22 +58,18 @@ $(OUT)/sweep/sweep.json: $(SWEEP_RUNS) mk/report.mk
 	    printf '%s\n    {"file": "%s.h5", "key": "%s", "value": %s}' "$$sep" "$$p" "$${p%@*}" "$${p#*@}"; sep=','; \
 	  done; printf '\n  ]\n}\n'; } > $@.tmp && mv $@.tmp $@
 
-# The hard-case suite and the accuracy study write out/checks.json and out/study/ (spec 4)
-# from their own rules; nightly asks make whether such a rule exists, and says so if not.
+# The hard-case suite and the accuracy study (mk/study.mk) are made from here, not as
+# prerequisites: a failing one is reported, and the report is still written with what exists.
 nightly: pipeline $(LONG_RUNS) $(LONG_MEDIA) $(OUT)/sweep/sweep.json
 	@status=0; extra=''; \
-	if $(MAKE) --no-print-directory -n $(OUT)/checks.json >/dev/null 2>&1; then \
-	  $(MAKE) --no-print-directory $(OUT)/checks.json || { echo "nightly: the hard-case suite failed" >&2; status=1; }; \
-	else echo "nightly: no hard-case suite yet (no rule for $(OUT)/checks.json); the report says so"; fi; \
+	$(MAKE) --no-print-directory $(OUT)/checks.json || { echo "nightly: the hard-case suite failed" >&2; status=1; }; \
 	if [ -f $(OUT)/checks.json ]; then extra="$$extra --checks $(OUT)/checks.json"; fi; \
-	if $(MAKE) --no-print-directory -n $(OUT)/study/accuracy.json >/dev/null 2>&1; then \
-	  $(MAKE) --no-print-directory $(OUT)/study/accuracy.json || { echo "nightly: the accuracy study failed" >&2; status=1; }; \
-	else echo "nightly: no accuracy study yet (no rule for $(OUT)/study/accuracy.json); the report says so"; fi; \
+	$(MAKE) --no-print-directory $(OUT)/study/accuracy.json || { echo "nightly: the accuracy study failed" >&2; status=1; }; \
 	if [ -f $(OUT)/study/accuracy.json ]; then extra="$$extra --study $(OUT)/study"; fi; \
 	if [ -f $(OUT)/bench/bench.json ]; then extra="$$extra --bench $(OUT)/bench/bench.json"; \
 	else echo "nightly: no $(OUT)/bench/bench.json (make bench writes it); the report says so"; fi; \
 	$(BIN) report --single $(OUT)/long/table1_single/run.h5 --group $(OUT)/long/table1_group/run.h5 \
-	  --sweep $(OUT)/sweep $(if $(LONG_MEDIA),--media $(OUT)/long/table1_group) $$extra \
+	  --sweep $(OUT)/sweep --media $(OUT)/long/table1_group $$extra \
 	  -o $(NIGHTLY_DIR) --strict || status=1; \
 	echo "nightly: report at $(NIGHTLY_DIR)/index.html and $(NIGHTLY_DIR)/report.pdf"; \
 	exit $$status

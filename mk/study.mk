@@ -1,4 +1,4 @@
-# The accuracy study and the hard-case suite (issue 6), for `make nightly`.
+# The accuracy study (docs/accuracy.md) and the hard-case suite, for `make nightly`.
 #   out/study/accuracy.json (+ .csv, summary.json): bedload study accuracy, with more
 #     seeds and longer runs than the one-minute default of configs/study_accuracy.yaml
 #   out/checks.json: the hard-case suite's long version (10^6 steps for the long run)
@@ -15,4 +15,3 @@ $(OUT)/checks.json: $(HARD_CASES) $(BIN)
 	@mkdir -p $(@D)
 	$(BIN) study hardcases tests/hard_cases --long -o $@ || { touch -d '1970-01-01' $@ 2>/dev/null; exit 1; }
 
-NIGHTLY_INPUTS += $(OUT)/study/accuracy.json $(OUT)/study/accuracy.csv $(OUT)/checks.json

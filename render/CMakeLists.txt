@@ -1,4 +1,4 @@
-# The off-screen renderer (issue 4): OSMesa (llvmpipe) draws, libpng writes, FreeType letters.
+# The off-screen renderer (docs/render.md): OSMesa (llvmpipe) draws, libpng writes, FreeType letters.
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_package(PNG REQUIRED)
 find_package(Freetype REQUIRED)
@@ -6,7 +6,3 @@ file(GLOB BEDLOAD_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*
 add_library(bedload_render STATIC ${BEDLOAD_RENDER_SOURCES})
 target_link_libraries(bedload_render PUBLIC bedload_engine PRIVATE PkgConfig::OSMESA PNG::PNG
                                                               Freetype::Freetype)
-# The top level adds app/ before render/, so app's `if(TARGET bedload_render)` cannot see us yet;
-# attach the stage to the app from here.
-target_link_libraries(bedload_app PUBLIC bedload_render)
-target_compile_definitions(bedload_app PUBLIC BEDLOAD_HAS_render)

@@ -11,9 +11,7 @@
 #include "engine/parallel.hpp"
 #include "engine/rng.hpp"
 
-#ifdef _OPENMP
 #include <omp.h>
-#endif
 
 using namespace bedload;
 
@@ -42,7 +40,6 @@ double uniform(std::uint64_t k, std::uint64_t j) {
 }
 
 struct ThreadCount {
-#ifdef _OPENMP
     int saved = omp_get_max_threads();
     explicit ThreadCount(int n) {
         omp_set_num_threads(n);
@@ -50,9 +47,6 @@ struct ThreadCount {
     ~ThreadCount() {
         omp_set_num_threads(saved);
     }
-#else
-    explicit ThreadCount(int) {}
-#endif
 };
 
 class BroadPhaseOrder : public ::testing::TestWithParam<int> {};

@@ -50,7 +50,6 @@ TEST(Kernels, EveryParticleTakesTheSamePath) {
     }
 }
 
-#ifdef _OPENMP
 TEST(Kernels, TheStepDoesNotDependOnTheThreadCount) {
     Scene scene;
     const std::size_t n = kParallelMin + 77;  // parallel, with a short last chunk
@@ -65,7 +64,6 @@ TEST(Kernels, TheStepDoesNotDependOnTheThreadCount) {
     EXPECT_EQ(one.u_end, two.u_end);
     EXPECT_EQ(one.v_end, two.v_end);
 }
-#endif
 
 TEST(Kernels, TheStepCallsTheVectorLogForEveryParticle) {
     // The vector log and the scalar log differ in the last bit for some inputs: find one,

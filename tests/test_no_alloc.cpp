@@ -1,4 +1,4 @@
-// No allocation inside a step (issue 7): after a warm-up, a group at the table-1
+// No allocation inside a step: after a warm-up, a group at the table-1
 // density steps with every contact stage and the statistics on, and operator new is
 // never called. The counting operators are bench/alloc_counter.cpp, linked in.
 #include <gtest/gtest.h>
@@ -6,19 +6,16 @@
 #include "bench/alloc_counter.hpp"
 #include "engine/parallel.hpp"
 #include "engine/simulation.hpp"
+#include "tests/fixtures/table1_group.hpp"
 
 using namespace bedload;
 
 namespace {
 
 void expect_no_allocation(CollisionTiming timing, int threads) {
-    Scene s;
-    s.mode = Mode::group;
-    s.flow.tau_star = 0.16;
-    s.effects.particle_collisions = s.effects.periodic_x = true;
-    s.numerics.collision_timing = timing;
     const int n = 20000;  // above the parallel threshold
-    const double length = n / (8 / 0.2123);
+    const Scene s = fixture::table1_group(n, timing);
+    const double length = *s.domain.length;
     std::uint64_t draws = 0;
     Stream rng{9, StreamDomain::placement, 0, &draws};
     Engine e(s, StreamDomain::particle, std::size_t(n), length);
@@ -28,21 +25,15 @@ void expect_no_allocation(CollisionTiming timing, int threads) {
         e.state().u[std::size_t(i)] = rng.uniform(0.5, 1.1);
         e.state().v[std::size_t(i)] = rng.uniform(-0.3, 0.3);
     }
-#ifdef _OPENMP
     const int before = omp_get_max_threads();
     omp_set_num_threads(threads);
-#else
-    (void)threads;
-#endif
     std::uint64_t k = 0;
     for (; k < 100; ++k) e.step(k, true);  // warm-up: the first counting step included
     const std::uint64_t a0 = bench::allocations();
     const auto c0 = e.contacts().counters();
     for (; k < 400; ++k) e.step(k, true);
     const std::uint64_t allocated = bench::allocations() - a0;
-#ifdef _OPENMP
     omp_set_num_threads(before);
-#endif
     const auto c1 = e.contacts().counters();
     EXPECT_GT(c1.particle_collisions - c0.particle_collisions, 100u);  // contacts did happen
     EXPECT_GT(c1.bed_impacts - c0.bed_impacts, 1000u);

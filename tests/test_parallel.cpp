@@ -12,19 +12,15 @@
 
 #include "engine/parallel.hpp"
 
-#ifdef _OPENMP
 #include <omp.h>
-#endif
 
 using namespace bedload;
 
 namespace {
 
 TEST(Parallel, TheFirstChunksErrorReachesTheCaller) {
-#ifdef _OPENMP
     const int saved = omp_get_max_threads();
     omp_set_num_threads(2);
-#endif
     const std::size_t n = 5 * kChunk;
     const auto throw_from = [](std::size_t first) {
         if (first >= 2 * kChunk)
@@ -47,18 +43,14 @@ TEST(Parallel, TheFirstChunksErrorReachesTheCaller) {
     }
     EXPECT_EQ(max_over_chunks(n, 0.0, [](std::size_t first, std::size_t) { return double(first); }),
               double(4 * kChunk));
-#ifdef _OPENMP
     omp_set_num_threads(saved);
-#endif
 }
 
 // Balanced shares (chunks taken as threads finish) visit every chunk once, with its own
 // bounds, give the same exact max, and still report the first chunk's error.
 TEST(Parallel, BalancedSharesVisitEveryChunkOnce) {
-#ifdef _OPENMP
     const int saved = omp_get_max_threads();
     omp_set_num_threads(2);
-#endif
     const std::size_t n = 7 * kChunk + 123;
     std::vector<std::atomic<int>> visits(chunks(n));
     std::atomic<bool> bounds_ok{true};
@@ -87,9 +79,7 @@ TEST(Parallel, BalancedSharesVisitEveryChunkOnce) {
     } catch (const std::runtime_error& e) {
         EXPECT_STREQ(e.what(), "chunk 3");
     }
-#ifdef _OPENMP
     omp_set_num_threads(saved);
-#endif
 }
 
 }  // namespace

@@ -10,16 +10,13 @@
 #include "engine/run_file.hpp"
 #include "engine/statistics.hpp"
 #include "test_util.hpp"
+#include "tests/fixtures/table1_group.hpp"
 
 using namespace bedload;
 
 TEST(RunFileWide, FramesWiderThanAChunkAreWrittenAndRead) {
     const std::size_t n = 70000;
-    Scene s;
-    s.mode = Mode::group;
-    s.effects.particle_collisions = s.effects.periodic_x = true;
-    s.domain.length = double(n) / (8 / 0.2123);
-    s.particles.count = int(n);
+    const Scene s = fixture::table1_group(int(n));
     const test::TempDir dir;
     const std::string path = dir / "wide.h5";
     const Physics p(s);

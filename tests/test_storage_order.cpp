@@ -16,12 +16,11 @@
 #include "engine/simulation.hpp"
 #include "engine/storage_order.hpp"
 #include "test_util.hpp"
+#include "tests/fixtures/table1_group.hpp"
 
 using namespace bedload;
 
 namespace {
-
-constexpr double kTable1Density = 8 / 0.2123;  // particles per metre
 
 // A deterministic shuffle of 0 .. n-1.
 std::vector<std::uint32_t> shuffled(std::size_t n, std::uint64_t seed) {
@@ -91,22 +90,14 @@ TEST(StorageOrder, EveryArrayMovesWithItsParticle) {
 
 TEST(StorageOrder, TheEngineSortsAShuffledStorageIntoXOrder) {
     const std::size_t n = 20000;
-    Scene s;
-    s.mode = Mode::group;
-    s.flow.tau_star = 0.16;
-    s.effects.particle_collisions = s.effects.periodic_x = true;
-    s.domain.length = double(n) / kTable1Density;
-    s.particles.count = int(n);
+    const Scene s = fixture::table1_group(int(n));
     Engine e(s, StreamDomain::particle, n, *s.domain.length);
     ASSERT_EQ(e.storage_sort_interval(), kStorageSortInterval);
     auto& st = e.state();
     const std::vector<std::uint32_t> place = shuffled(n, 5);  // slot i starts at place[i]
     for (std::size_t i = 0; i < n; ++i) {
-        const auto r = [&](std::uint64_t j) { return random_at(5, StreamDomain::placement, i, j); };
-        st.x[i] = *s.domain.length * (double(place[i]) + 0.5) / double(n);
-        st.y[i] = 0.004 * (0.6 + 5.4 * r(0));
-        st.u[i] = 0.5 + 0.6 * r(1);
-        st.v[i] = -0.3 + 0.6 * r(2);
+        const double x = *s.domain.length * (double(place[i]) + 0.5) / double(n);
+        fixture::place(st, i, fixture::saltating_start(5, i, x));
     }
     const auto out_of_order = [&] {
         std::size_t count = 0;
@@ -131,25 +122,14 @@ TEST(StorageOrder, TheEndArraysCarryNothingBetweenSteps) {
     for (const CollisionTiming timing :
          {CollisionTiming::paper, CollisionTiming::ordered, CollisionTiming::dense}) {
         const std::size_t n = 20000;
-        Scene s;
-        s.mode = Mode::group;
-        s.flow.tau_star = 0.16;
-        s.effects.particle_collisions = s.effects.periodic_x = true;
-        s.numerics.collision_timing = timing;
-        s.domain.length = double(n) / kTable1Density;
-        s.particles.count = int(n);
+        const Scene s = fixture::table1_group(int(n), timing);
         Engine plain(s, StreamDomain::particle, n, *s.domain.length);
         Engine poisoned(s, StreamDomain::particle, n, *s.domain.length);
         for (Engine* e : {&plain, &poisoned}) {
             auto& st = e->state();
             for (std::size_t i = 0; i < n; ++i) {
-                const auto r = [&](std::uint64_t j) {
-                    return random_at(7, StreamDomain::placement, i, j);
-                };
-                st.x[i] = *s.domain.length * (double(i) + 0.5) / double(n);
-                st.y[i] = 0.004 * (0.6 + 5.4 * r(0));
-                st.u[i] = 0.5 + 0.6 * r(1);
-                st.v[i] = -0.3 + 0.6 * r(2);
+                const double x = *s.domain.length * (double(i) + 0.5) / double(n);
+                fixture::place(st, i, fixture::saltating_start(7, i, x));
             }
         }
         const double nan = std::numeric_limits<double>::quiet_NaN();

@@ -17,16 +17,12 @@
 #include "engine/rng.hpp"
 #include "engine/simulation.hpp"
 
-#ifdef _OPENMP
 #include <omp.h>
-#endif
 
 using namespace bedload;
 
 namespace {
 
-constexpr double kD = 0.004;
-constexpr double kTable1Density = 8 / 0.2123;  // particles per metre
 
 struct Case {
     int n;
@@ -47,15 +43,8 @@ std::string name_of(const ::testing::TestParamInfo<Case>& info) {
 }
 
 Scene group(const Case& c) {
-    Scene s;
-    s.mode = Mode::group;
-    s.flow.tau_star = 0.16;
-    if (c.dense) s.flow.u_star = 0.2506, s.flow.tau_star = 1.0;
-    s.effects.particle_collisions = true;
+    Scene s = c.dense ? fixture::dense_group(c.n, c.timing) : fixture::table1_group(c.n, c.timing);
     s.effects.periodic_x = c.periodic;
-    s.numerics.collision_timing = c.timing;
-    s.domain.length = c.n / (kTable1Density * (c.dense ? 10.0 : 1.0));
-    s.particles.count = c.n;
     return s;
 }
 
@@ -75,23 +64,16 @@ struct Result {
 // states are returned by particle number, whatever slot each ended in.
 Result run(const Case& c, int threads, bool force_fallback = false,
            std::uint32_t sort_interval = 16, std::size_t tile_places = 0) {
-#ifdef _OPENMP
     const int saved = omp_get_max_threads();
     omp_set_num_threads(threads);
-#else
-    (void)threads;
-#endif
     const Scene s = group(c);
     Engine e(s, StreamDomain::particle, std::size_t(c.n), *s.domain.length);
     auto& st = e.state();
     for (std::size_t i = 0; i < std::size_t(c.n); ++i) {
-        const auto r = [&](std::uint64_t j) { return random_at(5, StreamDomain::placement, i, j); };
         const double slot = c.dense ? double(i / 2) + 0.5 : double(i) + 0.5;
-        st.x[i] = *s.domain.length * slot / (c.dense ? (c.n + 1) / 2 : c.n);
+        const double x = *s.domain.length * slot / (c.dense ? (c.n + 1) / 2 : c.n);
         // Dense: two layers, 1.2 d apart in y, so that the start has no overlap.
-        st.y[i] = c.dense ? kD * (0.6 + 1.2 * double(i % 2) + 0.2 * r(0)) : kD * (0.6 + 5.4 * r(0));
-        st.u[i] = 0.5 + 0.6 * r(1);
-        st.v[i] = -0.3 + 0.6 * r(2);
+        fixture::place(st, i, fixture::saltating_start(5, i, x, c.dense ? 2 : 1, int(i % 2)));
     }
     e.scheduler().force_lane_fallback(force_fallback);
     e.scheduler().set_fusion(tile_places > 0);
@@ -102,9 +84,7 @@ Result run(const Case& c, int threads, bool force_fallback = false,
         e.step(std::uint64_t(k), k >= 10);
         events.insert(events.end(), e.step_events().begin(), e.step_events().end());
     }
-#ifdef _OPENMP
     omp_set_num_threads(saved);
-#endif
     if (sort_interval > 0) {
         EXPECT_GT(e.storage_sorts(), 0u);
     }
@@ -204,7 +184,6 @@ TEST_P(Threads, TwoThreadsGiveTheOneThreadBits) {
     const Result one = run(c, 1), two = run(c, 2);
     expect_same(c, one, two);
     EXPECT_EQ(one.lane_steps, 0u);
-#ifdef _OPENMP
     // At table 1's density every step of the 2-thread run has its contacts in two lanes,
     // none undone. Dense, there is rarely a gap to cut at (the contacts then run as one
     // lane), which is what that case checks.
@@ -215,7 +194,6 @@ TEST_P(Threads, TwoThreadsGiveTheOneThreadBits) {
     std::printf("2 threads: %llu of %d steps in lanes, %llu of them undone\n",
                 static_cast<unsigned long long>(two.lane_steps), c.steps,
                 static_cast<unsigned long long>(two.lane_fallbacks));
-#endif
 }
 
 // A lane step undone (as after a conflict) and run again as one lane gives the same bits.
@@ -223,12 +201,10 @@ TEST_P(Threads, LanesUndoneAndRunAgainGiveTheOneThreadBits) {
     const Case c = GetParam();
     const Result one = run(c, 1), forced = run(c, 2, true);
     expect_same(c, one, forced);
-#ifdef _OPENMP
     if (!c.dense) {
         EXPECT_GT(forced.lane_steps, 0u);
     }
     EXPECT_EQ(forced.lane_fallbacks, forced.lane_steps);
-#endif
 }
 
 // One thread, the contacts fused into the integrator's pass tile by tile (scheduler.hpp),
@@ -255,7 +231,6 @@ TEST_P(Threads, TilesFusedOnTwoThreadsGiveTheOneLaneBits) {
     const Case c = GetParam();
     const Result one = run(c, 1), fused = run(c, 2, false, 16, 1024);
     expect_same(c, one, fused, "one lane vs fused on 2 threads");
-#ifdef _OPENMP
     std::printf("fused on 2 threads: %llu of %d steps, %llu more undone, %llu in lanes\n",
                 static_cast<unsigned long long>(fused.fused_steps), c.steps,
                 static_cast<unsigned long long>(fused.fused_fallbacks),
@@ -264,7 +239,6 @@ TEST_P(Threads, TilesFusedOnTwoThreadsGiveTheOneLaneBits) {
         EXPECT_EQ(fused.fused_steps + fused.fused_fallbacks, std::uint64_t(c.steps - 1));
         EXPECT_LE(fused.fused_fallbacks, std::uint64_t(c.steps / 10));
     }
-#endif
     const Result forced = run(c, 2, true, 16, 1024);
     expect_same(c, one, forced, "one lane vs fused on 2 threads and undone");
     EXPECT_EQ(forced.fused_steps, 0u);
