@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include "app/commands.hpp"
-
 #include "render/render.hpp"
 
 namespace bedload::app {

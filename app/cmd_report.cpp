@@ -1,5 +1,6 @@
 // bedload report --single RUN.h5 --group RUN.h5 [--media DIR] [--study DIR] [--sweep DIR]
-//                [--checks JSON] [--bench JSON] -o DIR   (docs/report.md; the library is in report/)
+//                [--checks JSON] [--bench JSON] -o DIR   (docs/report.md; the library is in
+//                report/)
 #include <fmt/format.h>
 
 #include <stdexcept>

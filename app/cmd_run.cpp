@@ -1,5 +1,6 @@
 // bedload run SCENE.yaml|RUN.h5 -o RUN.h5 [--set key.path=value]...
 #include <fmt/format.h>
+#include <omp.h>
 
 #include <atomic>
 #include <csignal>
@@ -8,8 +9,6 @@
 #include "app/commands.hpp"
 #include "engine/run_file.hpp"
 #include "engine/simulation.hpp"
-
-#include <omp.h>
 
 namespace bedload::app {
 

@@ -10,6 +10,7 @@
 //    changes the motion (no gravity: no bed contacts), which the Kernel pairs factor out.
 //    (Step/full_physics/N in bench_step.cpp is the same step at every N.)
 #include <benchmark/benchmark.h>
+#include <omp.h>
 
 #include <functional>
 #include <string>
@@ -19,8 +20,6 @@
 #include "engine/rng.hpp"
 #include "engine/simulation.hpp"
 #include "tests/fixtures/table1_group.hpp"
-
-#include <omp.h>
 
 using namespace bedload;
 
@@ -51,12 +50,8 @@ void load(Engine& e, const Scene& s) {
 // over OpenMP threads for large N, and the comparison is of the code.
 struct OneThread {
     int saved = omp_get_max_threads();
-    OneThread() {
-        omp_set_num_threads(1);
-    }
-    ~OneThread() {
-        omp_set_num_threads(saved);
-    }
+    OneThread() { omp_set_num_threads(1); }
+    ~OneThread() { omp_set_num_threads(saved); }
 };
 
 void step_benchmark(benchmark::State& state, const std::function<void(Effects&)>& change) {

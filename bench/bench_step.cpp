@@ -1,4 +1,4 @@
-// Engine benchmarks at scale (`make bench`, issue "performance at scale"). Items per second
+// Engine benchmarks at scale (`make bench`, docs/bench.md). Items per second
 // = particle-steps per second, and every name carries its particle count N as an argument,
 // e.g. Step/full_physics/100000/real_time. The machine is noisy: read each figure as a ratio
 // to a baseline measured in the same run (the bare kernel, the sweep against all pairs, one
@@ -35,8 +35,6 @@
 // the CPU model, the core count, dt, the instruction set of the build and the densities.
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
-#include <malloc.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -54,196 +52,14 @@
 #include <vector>
 
 #include "bench/alloc_counter.hpp"
-#include "engine/rng.hpp"
-#include "engine/run_file.hpp"
+#include "bench/bare_kernel.hpp"
+#include "bench/step_setup.hpp"
 #include "core/simd_math.hpp"
 #include "engine/simulation.hpp"
-#include "tests/fixtures/table1_group.hpp"
 
-#include <omp.h>
-
-using namespace bedload;
+namespace bedload::bench {
 
 namespace {
-
-using fixture::kDenseFactor;
-using fixture::kTable1Density;
-constexpr double kD = fixture::kGrainDiameter;
-constexpr std::uint64_t kSpinUpSteps = 50;     // 0.1 s at dt = 0.002 s, before any timing
-// A variant whose first step, extrapolated from the two smaller N measured before it, would
-// take longer than this is skipped with a message (e.g. an O(N^2) sort of an unsorted start).
-constexpr double kFirstStepBudget = 30;  // [s]
-constexpr std::uint64_t kSeed = 9;
-
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) {
-    return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-int cores() {
-    return omp_get_num_procs();
-}
-
-// Sets the OpenMP thread count for a scope.
-struct Threads {
-    int saved = omp_get_max_threads();
-    explicit Threads(int n) {
-        omp_set_num_threads(n);
-    }
-    ~Threads() {
-        omp_set_num_threads(saved);
-    }
-};
-
-// ---- Scenes and initial states
-
-struct Variant {
-    std::string family;  // Step/<family>
-    CollisionTiming timing = CollisionTiming::paper;
-    bool dense = false, shuffled = false, all_pairs = false;
-    // The engine setup (not the name): variants with equal keys share a spun-up engine.
-    std::string key(int n) const {
-        return fmt::format("{}/{}/{}/{}/{}", int(timing), dense, shuffled, all_pairs, n);
-    }
-    double density() const { return kTable1Density * (dense ? kDenseFactor : 1.0); }
-};
-
-// The table-1 group of N particles, or the dense flow (tests/fixtures/table1_group.hpp).
-Scene group_scene(int n, const Variant& v) {
-    Scene s = v.dense ? fixture::dense_group(n, v.timing) : fixture::table1_group(n, v.timing);
-    s.name = "bench-" + v.family;
-    return s;
-}
-
-// Layers of grains stacked 1.2 d apart when one row along x would put centres closer than
-// 1.2 d; one layer otherwise (table 1: 26 mm between centres), at random heights.
-int layers_for(double density) {
-    return std::max(1, int(std::ceil(density * 1.2 * kD)));
-}
-
-// The initial state of x slot k (of n, in x order): saltating, no overlaps.
-InitialState slot_state(std::size_t k, std::size_t n, double length, int layers) {
-    const std::size_t columns = (n + std::size_t(layers) - 1) / std::size_t(layers);
-    const std::size_t col = k / std::size_t(layers), layer = k % std::size_t(layers);
-    const double x = length * (double(col) + 0.5) / double(columns);
-    return fixture::saltating_start(kSeed, k, x, layers, int(layer));
-}
-
-// Which x slot each particle index takes: the identity, or a deterministic shuffle
-// (Fisher-Yates), so that index order and x order are unrelated.
-std::vector<std::uint32_t> slots(std::size_t n, bool shuffled) {
-    std::vector<std::uint32_t> p(n);
-    std::iota(p.begin(), p.end(), 0u);
-    if (shuffled)
-        for (std::size_t i = n - 1; i > 0; --i) {
-            const auto j =
-                std::size_t(random_at(kSeed + 1, StreamDomain::placement, 0, i) * double(i + 1));
-            std::swap(p[i], p[std::min(j, i)]);
-        }
-    return p;
-}
-
-void load(ParticleArrays& st, const Scene& s, const Variant& v,
-          const std::vector<std::uint32_t>& slot) {
-    const std::size_t n = st.size();
-    const int layers = layers_for(v.density());
-    for (std::size_t i = 0; i < n; ++i)
-        fixture::place(st, i, slot_state(slot[i], n, *s.domain.length, layers));
-}
-
-// ---- Spun-up engines, shared by benchmarks of the same setup (one kept at a time)
-
-struct Spun {
-    std::string key;
-    Scene scene;
-    std::unique_ptr<Engine> engine;
-    std::uint64_t step = 0;
-    double first_step_s = 0;
-};
-
-std::unique_ptr<Spun>& spun_cache() {
-    static std::unique_ptr<Spun> cache;
-    return cache;
-}
-
-// First-step wall times by family, in the order measured, for kFirstStepBudget.
-std::map<std::string, std::vector<std::pair<int, double>>>& first_steps() {
-    static std::map<std::string, std::vector<std::pair<int, double>>> m;
-    return m;
-}
-
-// The predicted first-step time at n from the last two measured (the exponent clamped to
-// [1, 2]; with one point, 2): negative when there is nothing to extrapolate from.
-double predicted_first_step(const std::string& family, int n) {
-    const auto& v = first_steps()[family];
-    if (v.empty()) return -1;
-    const auto [n2, t2] = v.back();
-    double p = 2;
-    if (v.size() >= 2) {
-        const auto [n1, t1] = v[v.size() - 2];
-        if (n2 > n1 && t1 > 0 && t2 > 0) p = std::log(t2 / t1) / std::log(double(n2) / n1);
-    }
-    return t2 * std::pow(double(n) / n2, std::clamp(p, 1.0, 2.0));
-}
-
-// A new engine for variant v at n with its initial state (all pairs: none yet, it takes
-// the sweep's spun-up state).
-std::unique_ptr<Spun> fresh(const Variant& v, int n) {
-    auto sp = std::make_unique<Spun>();
-    sp->key = v.key(n);
-    sp->scene = group_scene(n, v);
-    sp->engine = std::make_unique<Engine>(sp->scene, StreamDomain::particle, std::size_t(n),
-                                          *sp->scene.domain.length, v.all_pairs);
-    if (!v.all_pairs) load(sp->engine->state(), sp->scene, v, slots(std::size_t(n), v.shuffled));
-    return sp;
-}
-
-// Steps sp on all cores up to kSpinUpSteps, untimed but for its first step.
-void spin_up(Spun& sp) {
-    const Threads all(cores());
-    const auto t0 = Clock::now();
-    sp.engine->step(sp.step++, false);
-    sp.first_step_s = seconds_since(t0);
-    while (sp.step < kSpinUpSteps) sp.engine->step(sp.step++, false);
-}
-
-// The engine for variant v at n, spun up kSpinUpSteps on all cores; nullptr (and the
-// benchmark skipped) when its first step is predicted to exceed the budget.
-Spun* spun(const Variant& v, int n, benchmark::State& state) {
-    auto& cache = spun_cache();
-    if (cache && cache->key == v.key(n)) return cache.get();
-    const double predicted = predicted_first_step(v.family, n);
-    if (predicted > kFirstStepBudget) {
-        const auto [n0, t0] = first_steps()[v.family].back();
-        state.SkipWithError(fmt::format("the first step took {:.3g} s at N = {}, so "
-                                        "about {:.0f} s is expected at N = {} (budget {} s)",
-                                        t0, n0, predicted, n, kFirstStepBudget)
-                                .c_str());
-        return nullptr;
-    }
-    auto sp = fresh(v, n);
-    if (v.all_pairs) {
-        // All pairs costs O(N^2) a step: it starts from the sweep's spun-up state instead
-        // of spinning up itself (the same physics, and the same state the sweep measures).
-        Variant sweep = v;
-        sweep.all_pairs = false;
-        sweep.family += "/spin-up";
-        const Spun* base = spun(sweep, n, state);
-        if (!base) return nullptr;
-        sp->engine->state() = base->engine->state();
-        sp->step = base->step;
-    }
-    cache.reset();
-    spin_up(*sp);
-    first_steps()[v.family].push_back({n, sp->first_step_s});
-    cache = std::move(sp);
-    return cache.get();
-}
-
-void common_counters(benchmark::State& state, int n, double dt) {
-    state.counters["N"] = n;
-    state.counters["dt_s"] = dt;
-}
 
 // One engine step per iteration, on `threads` OpenMP threads.
 void step_benchmark(benchmark::State& state, const Variant& v, int threads) {
@@ -287,88 +103,6 @@ void step_benchmark(benchmark::State& state, const Variant& v, int threads) {
     state.counters["first_step_ms"] = sp->first_step_s * 1e3;
 }
 
-// ---- The bare kernel: RK4 with log-law drag and gravity, structure of arrays, no contacts.
-// Same equations as engine/forces.hpp and core/flow.hpp: a = k (U(y) - u, -v) - (0, g'),
-// k = a|w| + b, U(y) = (u*/kappa) ln(30 (y - y0)/ks), 0 where 30 (y - y0)/ks <= 1: written as
-// ln(max(arg, 1)) so that the loop has no branch and calls the vector log.
-// Like the engine's kernel it reads the start-of-step state and writes the end-of-step
-// arrays, and every step starts from the same saltating states. (Advancing in place with no
-// bed, the grains would fall for ever and u decay into subnormals, which cost ~4x here.)
-struct BareKernel {
-    std::vector<double> x, y, u, v, x_end, y_end, u_end, v_end;
-    double dt, quad, lin, grav, uk, y0, c30;
-
-    explicit BareKernel(int n) {
-        Scene s;
-        const Physics p(s);
-        dt = s.numerics.dt;
-        quad = p.drag_quadratic;
-        lin = p.drag_linear;
-        grav = p.reduced_gravity;
-        uk = p.flow.u_star / p.flow.kappa;
-        y0 = p.flow.origin;
-        c30 = 30.0 / p.flow.roughness;
-        const auto nn = std::size_t(n);
-        for (auto* a : {&x, &y, &u, &v, &x_end, &y_end, &u_end, &v_end}) a->resize(nn);
-        for (std::size_t i = 0; i < nn; ++i) {
-            const InitialState st = slot_state(i, nn, n / kTable1Density, 1);
-            x[i] = st.x, y[i] = st.y, u[i] = st.u, v[i] = st.v;
-        }
-    }
-
-    void step() { step_range(0, x.size()); }  // one thread: the baseline of every ratio
-
-    // Split between the threads of a team (the interleaved ratios' two-thread baseline).
-    void step_on_all_threads() {
-        const std::size_t n = x.size();
-#pragma omp parallel
-        {
-            const auto t = std::size_t(thread_id()), threads = std::size_t(team_size());
-            // Whole vectors to each thread, as the engine's chunks are.
-            const auto split = [&](std::size_t k) {
-                return std::min(n, (k * n / threads + kSimdLanes - 1) / kSimdLanes * kSimdLanes);
-            };
-            step_range(split(t), split(t + 1));
-        }
-    }
-
-    void step_range(std::size_t first, std::size_t last) {
-        const double* __restrict px = x.data();
-        const double* __restrict py = y.data();
-        const double* __restrict pu = u.data();
-        const double* __restrict pv = v.data();
-        double* __restrict qx = x_end.data();
-        double* __restrict qy = y_end.data();
-        double* __restrict qu = u_end.data();
-        double* __restrict qv = v_end.data();
-        const double h = dt, h2 = 0.5 * dt, h6 = dt / 6.0;
-        const double a = quad, b = lin, g = grav, k_u = uk, o = y0, c = c30;
-#pragma omp simd
-        for (std::size_t i = first; i < last; ++i) {
-            const auto accel = [&](double yy, double uu, double vv, double& ax, double& ay) {
-                const double U = k_u * log(std::max(c * (yy - o), 1.0));
-                const double wx = U - uu, wy = -vv;
-                const double k = a * std::sqrt(wx * wx + wy * wy) + b;
-                ax = k * wx;
-                ay = k * wy - g;
-            };
-            const double y1 = py[i], u1 = pu[i], v1 = pv[i];
-            double ax1, ay1, ax2, ay2, ax3, ay3, ax4, ay4;
-            accel(y1, u1, v1, ax1, ay1);
-            const double u2 = u1 + h2 * ax1, v2 = v1 + h2 * ay1;
-            accel(y1 + h2 * v1, u2, v2, ax2, ay2);
-            const double u3 = u1 + h2 * ax2, v3 = v1 + h2 * ay2;
-            accel(y1 + h2 * v2, u3, v3, ax3, ay3);
-            const double u4 = u1 + h * ax3, v4 = v1 + h * ay3;
-            accel(y1 + h * v3, u4, v4, ax4, ay4);
-            qx[i] = px[i] + h6 * (u1 + 2.0 * u2 + 2.0 * u3 + u4);
-            qy[i] = y1 + h6 * (v1 + 2.0 * v2 + 2.0 * v3 + v4);
-            qu[i] = u1 + h6 * (ax1 + 2.0 * ax2 + 2.0 * ax3 + ax4);
-            qv[i] = v1 + h6 * (ay1 + 2.0 * ay2 + 2.0 * ay3 + ay4);
-        }
-    }
-};
-
 void BareKernelRK4(benchmark::State& state) {
     const int n = int(state.range(0));
     BareKernel k(n);
@@ -392,10 +126,9 @@ constexpr int kInterleavedBlock = 10;  // steps per block
 
 // How far apart the machine put the two threads' cores: the round trip of a flag between
 // them, in ns. The engine's threads share lines every step (the serial parts between its
-// parallel stages, the contacts' lanes), the bare kernel's none. In session 12 the
-// round trip read 64-120 ns in some minutes and 390-495 ns in others, and two threads
-// over one at N = 1e5 read up to 1.9 in the first and 1.24-1.6 in the second, while the
-// bare kernel kept 1.9-2.0 (docs/bench.md). NaN without two threads.
+// parallel stages, the contacts' lanes), the bare kernel's none, so cores placed far apart
+// cost the engine's two-thread factor and not the bare kernel's (docs/bench.md, "The
+// cores' round trip"). NaN without two threads.
 double core_round_trip_ns() {
     if (cores() < 2) return std::nan("");
     constexpr int kTrips = 20000;
@@ -602,177 +335,6 @@ void InterleavedSweepByOffset(benchmark::State& state) {
     state.counters["by_offset_to_by_place"] = seconds[1] / seconds[0];
 }
 
-// ---- Memory: resident bytes per particle of an engine, after its spin-up and its steps.
-
-double resident_bytes() {
-    std::ifstream in("/proc/self/statm");
-    double size = 0, resident = 0;
-    in >> size >> resident;
-    return resident * double(sysconf(_SC_PAGESIZE));
-}
-
-double heap_bytes() {
-    const struct mallinfo2 mi = mallinfo2();
-    return double(mi.uordblks + mi.hblkhd);
-}
-
-void MemoryFullPhysics(benchmark::State& state) {
-    const int n = int(state.range(0));
-    spun_cache().reset();  // no other engine alive, and its pages given back
-    const Variant v{"full_physics"};
-    const Scene s = group_scene(n, v);
-    const auto slot = slots(std::size_t(n), false);
-    malloc_trim(0);
-    const double rss0 = resident_bytes(), heap0 = heap_bytes();
-    double rss = 0, heap = 0;
-    {
-        const Threads one(1);
-        Engine e(s, StreamDomain::particle, std::size_t(n), *s.domain.length);
-        load(e.state(), s, v, slot);
-        std::uint64_t k = 0;
-        for (; k < kSpinUpSteps; ++k) e.step(k, false);
-        rss = resident_bytes(), heap = heap_bytes();
-        for (auto _ : state) e.step(k++, true);
-        rss = std::max(rss, resident_bytes()), heap = std::max(heap, heap_bytes());
-        common_counters(state, n, e.dt());
-    }
-    state.SetItemsProcessed(std::int64_t(state.iterations()) * n);
-    state.counters["threads"] = 1;
-    state.counters["bytes_per_particle"] = (rss - rss0) / n;
-    state.counters["heap_bytes_per_particle"] = (heap - heap0) / n;
-}
-
-// ---- Trajectory output: frames written by RunFileWriter into a temporary directory.
-
-constexpr int kFramesPerBlock = 10;
-
-// kFramesPerBlock frames of a spun-up full_physics group, output_stride steps apart.
-struct Frames {
-    Scene scene;
-    std::unique_ptr<Engine> engine;
-    std::vector<ParticleArrays> frames;
-    std::uint64_t steps = 0;
-};
-
-const Frames& frames_for(int n) {
-    static std::map<int, std::unique_ptr<Frames>> cache;
-    auto& f = cache[n];
-    if (f) return *f;
-    f = std::make_unique<Frames>();
-    const Variant v{"full_physics"};
-    f->scene = group_scene(n, v);
-    f->engine = std::make_unique<Engine>(f->scene, StreamDomain::particle, std::size_t(n),
-                                         *f->scene.domain.length);
-    load(f->engine->state(), f->scene, v, slots(std::size_t(n), false));
-    const Threads all(cores());
-    for (; f->steps < kSpinUpSteps; ++f->steps) f->engine->step(f->steps, false);
-    for (int k = 0; k < kFramesPerBlock; ++k) {
-        for (int j = 0; j < f->scene.run.output_stride; ++j) f->engine->step(f->steps++, true);
-        f->frames.push_back(f->engine->state());
-    }
-    return *f;
-}
-
-struct TempDir {
-    std::filesystem::path path;
-    TempDir() {
-        std::string t = (std::filesystem::temp_directory_path() / "bedload-bench-XXXXXX").string();
-        if (!mkdtemp(t.data())) throw std::runtime_error("mkdtemp failed");
-        path = t;
-    }
-    ~TempDir() {
-        std::error_code ec;
-        std::filesystem::remove_all(path, ec);
-    }
-};
-
-// One iteration: kFramesPerBlock frames, then the flush that writes them (chunked,
-// compressed). Items = particle-frames; s_per_frame and bytes_per_frame are the figures.
-void OutputFrames(benchmark::State& state, bool float32) {
-    const int n = int(state.range(0));
-    const Frames& fr = frames_for(n);
-    Scene sc = fr.scene;
-    sc.output.float32 = float32;
-    const Derived derived = derive(sc);
-    const TempDir dir;
-    RunFileWriter w((dir.path / "run.h5").string());
-    w.begin(sc, std::size_t(n), sc.domain.length, nullptr, derived);
-    w.block(fr.engine->statistics(), fr.steps);
-    const auto size0 = std::filesystem::file_size(w.part_path());
-    double t = 0;
-    std::uint64_t frames = 0;
-    for (auto _ : state) {
-        for (const auto& f : fr.frames) {
-            w.frame(t, f);
-            t += sc.run.output_stride * sc.numerics.dt;
-        }
-        // Written out at each iteration: block() writes at most once a second, and left to
-        // it the frames stayed in the buffers past the timed loop (0 bytes written, and a
-        // tenth of the time, in some runs).
-        w.flush();
-        frames += fr.frames.size();
-    }
-    const auto size1 = std::filesystem::file_size(w.part_path());
-    state.SetItemsProcessed(std::int64_t(frames) * n);
-    common_counters(state, n, sc.numerics.dt);
-    state.counters["s_per_frame"] = benchmark::Counter(
-        double(frames), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-    state.counters["bytes_per_frame"] =
-        double(size1 - size0) / double(std::max<std::uint64_t>(frames, 1));
-    state.counters["raw_bytes_per_frame"] = 8.0 + 4.0 * n * (float32 ? 4 : 8);
-    state.counters["output_stride_steps"] = sc.run.output_stride;
-}
-
-// ---- The table-1 runs to convergence (target: the group run in under 1 s).
-
-Scene table1_single() {
-    Scene s;
-    s.effects = Effects{};
-    s.run.t_end = 600;
-    s.run.spin_up = 2;
-    s.run.min_blocks = 5;
-    return s;
-}
-
-Scene table1_group() {
-    Scene s = table1_single();
-    s.mode = Mode::group;
-    s.name = "table1-group";
-    s.flow.tau_star = 0.16;
-    s.effects.particle_collisions = s.effects.periodic_x = true;
-    s.run.spin_up = 5;
-    s.run.prerun_t_end = 600;
-    return s;
-}
-
-void SingleRun_table1(benchmark::State& state) {
-    const Threads one(1);
-    const Scene s = table1_single();
-    std::uint64_t steps = 0;
-    for (auto _ : state) {
-        const RunOutcome out = simulate(s, nullptr);
-        steps += out.steps;
-        state.counters["simulated_s"] = out.simulated;
-    }
-    state.SetItemsProcessed(std::int64_t(steps));
-}
-
-// Pre-run included; timing 0, 1, 2 = paper, ordered, dense.
-void GroupRun_table1(benchmark::State& state) {
-    const Threads one(1);
-    Scene s = table1_group();
-    s.numerics.collision_timing = CollisionTiming(state.range(0));
-    std::uint64_t particle_steps = 0;
-    for (auto _ : state) {
-        const RunOutcome out = simulate(s, nullptr);
-        particle_steps += out.steps * out.n;
-        state.counters["N"] = double(out.n);
-        state.counters["simulated_s"] = out.simulated;
-        state.counters["converged"] = out.converged;
-    }
-    state.SetItemsProcessed(std::int64_t(particle_steps));
-}
-
 // ---- Registration, in the order they run.
 
 std::string cpu_model() {
@@ -806,7 +368,7 @@ void register_all() {
     benchmark::AddCustomContext("omp_proc_bind", bind ? bind : "(unset)");
     benchmark::AddCustomContext("omp_places", places ? places : "(unset)");
     benchmark::AddCustomContext("lammps_anchor_particle_steps_per_s",
-                                "16.6e6 (quoted from the issue, one core; not measured)");
+                                "16.6e6 (quoted, one core; not measured)");
 
     // Memory first, while the heap is still small.
     // A fixed iteration count: Google Benchmark calls the function once (one engine built).
@@ -859,7 +421,7 @@ void register_all() {
         ->Iterations(6)
         ->UseRealTime();
     // The same for the dense flow, whose collisions are ten times as many a particle: what
-    // grows faster than N there shows here first (no target: the issue's is for table 1).
+    // grows faster than N there shows here first (no target: table 1's is the one).
     benchmark::RegisterBenchmark("Ratios/scaling_1e6_to_1e4_dense",
                                  [dense](benchmark::State& st) { InterleavedScaling(st, dense); })
         ->Iterations(4)
@@ -899,3 +461,5 @@ void register_all() {
 const bool kRegistered = (register_all(), true);
 
 }  // namespace
+
+}  // namespace bedload::bench

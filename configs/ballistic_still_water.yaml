@@ -1,4 +1,4 @@
-# Ballistic flight in still water (issue 6 example): gravity only (with buoyancy),
+# Ballistic flight in still water (an example scene): gravity only (with buoyancy),
 # u* = 0, no drag and no bed. One bead launched at (u, v) = (0.2, 0.5) m/s from
 # y = 5 d follows the parabola y = y0 + v0 t - g' t^2 / 2 with g' = (s - 1) g / s
 # (no added mass listed, so C_M does not enter), which RK4 integrates exactly.

@@ -1,4 +1,4 @@
-# Dense bed load (issue 6 example, spec 3): tau* = 1, u* = sqrt((s - 1) g d), about
+# Dense bed load (an example scene): tau* = 1, u* = sqrt((s - 1) g d), about
 # ten times the table-1 particle density and many collisions per step. The
 # `ordered` contact timing leaves no overlap after a step; N comes from MPM.
 scene: dense-bed-load

@@ -1,4 +1,4 @@
-# A two-particle collision with no flow (issue 6 example): still water, no forces,
+# A two-particle collision with no flow (an example scene): still water, no forces,
 # two beads in a periodic box meet obliquely (impact parameter 0.5 d) and collide
 # once by eq. 10. Momentum is kept exactly; the kinetic energy lost is
 # (1/4) [(1 - e_p^2) w_t^2 + (1 - f_p^2) w_n^2] per unit mass for relative velocity w.

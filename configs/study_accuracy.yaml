@@ -1,4 +1,4 @@
-# The default accuracy study (issue 6, spec 2.1): `bedload study accuracy
+# The default accuracy study (docs/accuracy.md): `bedload study accuracy
 # configs/study_accuracy.yaml -o out/study`. About a minute on 2 cores; `make nightly`
 # runs it with more seeds (mk/study.mk). Every key is described in docs/accuracy.md.
 study: table1-accuracy

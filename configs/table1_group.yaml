@@ -1,7 +1,7 @@
 # Table 1 of Gotoh, Tsujimoto & Nakagawa: the granular group run (sections 2.2-2.4).
 # The particle count comes from the Meyer-Peter & Mueller rate and the pre-run's
 # mean velocity; L is adjusted so that N is an integer (fig. 5).
-# Values marked "assumption" are not given by the paper (spec 1.7).
+# Values marked "assumption" are not given by the paper (docs/scene.md lists them).
 scene: table1-group
 mode: group
 fluid:
@@ -21,7 +21,7 @@ flow:
   log_origin_d: -0.25      # assumption: y0 = -0.25 d
   roughness_d: 1.0         # assumption: ks = d
 bed:
-  model: geometric         # assumption (spec 1.3)
+  model: geometric         # assumption: the paper does not print alpha's distribution
   spacing_d: 1.0           # assumption: touching grains
   jitter_d: 0.0            # assumption
   e: 0.75                  # assumption: bed, tangential
@@ -42,7 +42,7 @@ effects: [drag, added_mass, gravity, bed_rebound, stopping, particle_collisions,
 numerics:
   integrator: rk4          # assumption: classical RK4
   dt: 0.002                # the paper's step [s]
-  collision_timing: paper  # the paper's method (spec 1.4)
+  collision_timing: paper  # the paper's method: contacts after the step, in order of r_c
 run:
   t_end: 600.0             # upper limit; stops at convergence
   spin_up: 5.0

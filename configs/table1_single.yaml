@@ -1,6 +1,6 @@
 # Table 1 of Gotoh, Tsujimoto & Nakagawa: one glass bead saltating over the
 # irregular bed in clear water (the paper's section 2.1, "irregular successive
-# saltation"). Values marked "assumption" are not given by the paper (spec 1.7).
+# saltation"). Values marked "assumption" are not given by the paper (docs/scene.md lists them).
 scene: table1-single
 mode: single
 fluid:

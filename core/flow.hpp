@@ -1,4 +1,4 @@
-// Flow (spec 1.1): clear-water mean flow, V = 0, rough-wall log law.
+// Flow: clear-water mean flow, V = 0, rough-wall log law.
 #pragma once
 #include <algorithm>
 #include <cmath>

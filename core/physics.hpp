@@ -1,4 +1,5 @@
-// Model constants derived once from the scene (spec 1.1-1.3, 1.7), shared by every stage.
+// Model constants derived once from the scene (the flow, the forces, the bed rebound and the
+// assumed values of docs/scene.md), shared by every stage.
 #pragma once
 #include <cmath>
 
@@ -19,7 +20,7 @@ struct Physics {
     double added_mass;  // C_M, or 0 with the effect added_mass off
     double cd_inf;      // C_D_inf
     LogLawFlow flow;
-    // Divided-through equations of motion (spec 1.2):
+    // Divided-through equations of motion (eqs. 1-3, by the virtual mass):
     //   k(|w|) = drag_quadratic |w| + drag_linear,   a = k w - (0, reduced_gravity)
     double drag_quadratic;   // 3 C_D_inf / (4 (s + C_M) d)
     double drag_linear;      // 18 nu / ((s + C_M) d^2): the Re -> 0 limit, never divided by Re
@@ -31,14 +32,14 @@ struct Physics {
     explicit Physics(const Scene& sc);
 };
 
-// Quantities `validate` prints and the run uses (spec 1.6, 1.7).
+// Quantities `validate` prints and the run uses (the particle count, table 1's consistency).
 struct Derived {
     double tau_star_from_u_star;  // u*^2 / ((s-1) g d)
     double tau_star;              // the one that drives the MPM count
     double settling_speed;        // root of the drag balance k(w) w = (s-1) g/(s+C_M)
-    double relaxation_time;       // tau_p at the settling speed (spec 1.2)
+    double relaxation_time;       // tau_p at the settling speed
     double stokes_relaxation_time;
-    double stop_speed;                                 // v_stop (spec 1.3)
+    double stop_speed;                                 // v_stop, the stop criterion
     double mpm_rate;                                   // q_B [m^2/s], 0 for tau* <= 0.047
     std::optional<double> u_star_from_depth_slope;     // sqrt(g h I_e)
     std::optional<double> mean_velocity_from_log_law;  // depth average of U(y) over [0, h]

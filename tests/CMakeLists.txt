@@ -6,7 +6,21 @@ target_link_libraries(bedload_tests PRIVATE bedload_app GTest::gtest GTest::gtes
 target_compile_definitions(bedload_tests PRIVATE
   BEDLOAD_SOURCE_DIR="${CMAKE_SOURCE_DIR}" BEDLOAD_BINARY="$<TARGET_FILE:bedload>")
 include(GoogleTest)
-gtest_discover_tests(bedload_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# Two tiers, one label each: `ctest -L fast` (under a minute on 2 cores, the tests to run
+# after every change) and `ctest -L slow` (long runs, the browser and the PDF, the other
+# instruction set); `make test` runs both. The slow GoogleTest cases, as a gtest filter;
+# every other case of bedload_tests is fast. Labels.EveryTestHasExactlyOneTier checks.
+set(BEDLOAD_SLOW_TESTS
+    @SLOW@)
+list(JOIN BEDLOAD_SLOW_TESTS ":" _slow_filter)
+gtest_discover_tests(bedload_tests TEST_FILTER "${_slow_filter}" DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS slow TIMEOUT 600)
+gtest_discover_tests(bedload_tests TEST_FILTER "-${_slow_filter}" DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS fast TIMEOUT 600)
+add_test(NAME Labels.EveryTestHasExactlyOneTier
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_labels.py ${CMAKE_BINARY_DIR})
+set_tests_properties(Labels.EveryTestHasExactlyOneTier PROPERTIES LABELS fast)
 
 # Native against portable (docs/build.md): the other instruction set's CLI, built alone in
 # its own tree by a setup test (a no-op when `make test` has just built it), runs the same
@@ -31,17 +45,18 @@ add_test(NAME ArchCompare.BuildOtherCli
                  -DBUILD_DIR=${BEDLOAD_COMPARE_BUILD_DIR} -DARCH=${BEDLOAD_COMPARE_ARCH}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/arch/build_cli.cmake)
 set_tests_properties(ArchCompare.BuildOtherCli PROPERTIES
-  FIXTURES_SETUP other_arch_cli RUN_SERIAL TRUE TIMEOUT 1800)
+  FIXTURES_SETUP other_arch_cli RUN_SERIAL TRUE TIMEOUT 1800 LABELS slow)
+# Slow as a whole: each needs the other instruction set's CLI, which ctest would build first.
 gtest_discover_tests(bedload_arch_tests DISCOVERY_TIMEOUT 60
-  PROPERTIES FIXTURES_REQUIRED other_arch_cli TIMEOUT 300)
+  PROPERTIES FIXTURES_REQUIRED other_arch_cli TIMEOUT 300 LABELS slow)
 
 # The vector loops' generated code (tests/check_vector_code.sh): the kernels call libmvec.
 add_test(NAME GeneratedCode.VectorLoopsStayVector
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_vector_code.sh
                  $<TARGET_FILE:bedload_engine> ${BEDLOAD_ARCH})
-set_tests_properties(GeneratedCode.VectorLoopsStayVector PROPERTIES SKIP_RETURN_CODE 77)
+set_tests_properties(GeneratedCode.VectorLoopsStayVector PROPERTIES SKIP_RETURN_CODE 77 LABELS fast)
 add_test(NAME GeneratedCode.EveryOmpSimdLoopIsVectorised
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_simd_loops.py ${CMAKE_BINARY_DIR}
                  ${CMAKE_SOURCE_DIR} ${BEDLOAD_ARCH})
 set_tests_properties(GeneratedCode.EveryOmpSimdLoopIsVectorised PROPERTIES
-  SKIP_RETURN_CODE 77 TIMEOUT 600)
+  SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS slow)

@@ -2,6 +2,7 @@
 // chunks' insertion sorts and their seams, or a sort from scratch past the move budget),
 // it is the one order by (x, index), on one thread or two, step after step.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <numeric>
@@ -10,8 +11,6 @@
 #include "engine/broad_phase.hpp"
 #include "engine/parallel.hpp"
 #include "engine/rng.hpp"
-
-#include <omp.h>
 
 using namespace bedload;
 
@@ -41,12 +40,8 @@ double uniform(std::uint64_t k, std::uint64_t j) {
 
 struct ThreadCount {
     int saved = omp_get_max_threads();
-    explicit ThreadCount(int n) {
-        omp_set_num_threads(n);
-    }
-    ~ThreadCount() {
-        omp_set_num_threads(saved);
-    }
+    explicit ThreadCount(int n) { omp_set_num_threads(n); }
+    ~ThreadCount() { omp_set_num_threads(saved); }
 };
 
 class BroadPhaseOrder : public ::testing::TestWithParam<int> {};

@@ -1,6 +1,6 @@
-// The `bedload` program as users and make see it (spec 4; issue 2, "Bad input" and
-// "Tests"): exit codes, one-line errors, nothing left under the target name, the
-// .part protocol, reproducibility, `validate` and the `inspect` contract.
+// The `bedload` program as users and make see it (README.md): exit codes, one-line errors, nothing
+// left under the target name, the .part protocol, reproducibility, `validate` and the `inspect`
+// contract.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
@@ -9,8 +9,8 @@
 #include <regex>
 
 #include "core/physics.hpp"
-#include "engine/run_file.hpp"
 #include "core/scene.hpp"
+#include "engine/run_file.hpp"
 #include "test_util.hpp"
 
 using namespace bedload;
@@ -436,7 +436,8 @@ TEST(CliValidate, ConsistentFlowGivesNoWarnings) {
 TEST(CliValidate, GroupSceneShowsTheMeyerPeterMuellerRate) {
     const Result r = cli({"validate", config("table1_group.yaml")});
     ASSERT_EQ(r.exit_code, 0) << describe(r);
-    // q_B = 8 (tau* - 0.047)^1.5 sqrt((s - 1) g d^3), with tau* = 0.16 (spec 1.6).
+    // q_B = 8 (tau* - 0.047)^1.5 sqrt((s - 1) g d^3), with tau* = 0.16 (the Meyer-Peter & Mueller
+    // rate).
     const double q = 8 * std::pow(0.16 - 0.047, 1.5) * std::sqrt(1.6 * 9.81 * std::pow(0.004, 3));
     EXPECT_NEAR(number_after(r.out, "MPM rate q_B"), q, 1e-3 * q) << r.out;
 }
@@ -493,7 +494,7 @@ void expect_count(const json& j, const char* key) {
     EXPECT_GE(j[key].get<std::int64_t>(), 0) << key;
 }
 
-// Every contract key of spec 4, with its type and the invariants between them.
+// Every key of `inspect`'s JSON (README.md), with its type and the invariants between them.
 void expect_contract(const json& j, const std::string& mode) {
     EXPECT_EQ(j["schema"], "bedload-run/1");
     EXPECT_EQ(j["complete"], true);
@@ -585,8 +586,8 @@ TEST(CliInspect, GroupRunFillsEveryContractKey) {
     EXPECT_GT(j["stats"]["transport_rate_m2_s"], 0.0);
     EXPECT_GT(j["counts"]["particle_collisions"], 0);
     EXPECT_EQ(j["effects"].size(), 7u);
-    // N and L are those of the stored effective scene, and L makes N exact (spec 1.6
-    // step 2): N = q_B L / (A3 d^2 u_p), u_p the pre-run's mean velocity.
+    // N and L are those of the stored effective scene, and L makes N exact (the
+    // particle count of the pre-run): N = q_B L / (A3 d^2 u_p), u_p the pre-run's mean velocity.
     RunFileReader r(dir / "run.h5");
     const Scene s = load_scene_text(r.scene_yaml(), "stored");
     ASSERT_TRUE(s.particles.count && s.domain.length);

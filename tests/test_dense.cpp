@@ -1,5 +1,5 @@
-// Dense contact timing (spec 1.4): contacts on the curved path actually integrated,
-// and the motion after a contact integrated too.
+// Dense contact timing (`numerics.collision_timing: dense`): contacts on the curved path actually
+// integrated, and the motion after a contact integrated too.
 #include <gtest/gtest.h>
 
 #include <algorithm>

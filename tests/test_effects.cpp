@@ -1,4 +1,4 @@
-// Only the effects a scene calls for (issue 6): an effect switched off changes
+// Only the effects a scene calls for (`effects:`, docs/scene.md): an effect switched off changes
 // nothing, the extensions switched on change the result, and the templated kernels
 // compute what a hand-written kernel without the missing effects computes.
 #include <gtest/gtest.h>

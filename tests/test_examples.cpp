@@ -1,4 +1,4 @@
-// The example scenes of configs/ (issue 6): each runs with `bedload run`, and each
+// The example scenes of configs/ (README.md): each runs with `bedload run`, and each
 // shows the physics it is there for.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// The hard-case suite (spec 3, issue 6), short version: every case of
+// The hard-case suite (`bedload study hardcases`), short version: every case of
 // tests/hard_cases/cases.yaml must pass all its checks. The long version runs in
 // `make nightly` (out/checks.json).
 #include <gtest/gtest.h>

@@ -1,14 +1,14 @@
-// The vectorised inner loop (issue 7). Work is cut into fixed chunks of kChunk
+// The vectorised inner loop (docs/performance.md). Work is cut into fixed chunks of kChunk
 // particles, whatever the thread count, and each chunk into blocks of a fixed size (the
 // last one padded), so every particle takes the one vector path: its bits depend neither
 // on the thread split nor on its slot in the arrays, which the sort of the storage
 // changes (storage_order.hpp).
 #include <gtest/gtest.h>
 
-#include "engine/integrator.hpp"
-#include "engine/parallel.hpp"
 #include "core/physics.hpp"
 #include "core/simd_math.hpp"
+#include "engine/integrator.hpp"
+#include "engine/parallel.hpp"
 
 using namespace bedload;
 
@@ -92,8 +92,7 @@ TEST(Kernels, TheStepCallsTheVectorLogForEveryParticle) {
     RecordProperty("lanes_differing_from_scalar_log", int(differ));
 #if defined(__AVX2__)
     // With AVX2 or AVX-512 the vector and scalar logs are known to differ on such inputs.
-    // (Until session 8 this asked only AVX-512 builds, and the AVX2 build's kernel ran scalar
-    // unnoticed: tests/check_vector_code.sh now reads the generated code too.)
+    // (tests/check_vector_code.sh reads the generated code as well.)
     EXPECT_GT(differ, 0u) << "the kernel did not call the vector log";
 #else
     if (differ == 0)

@@ -2,6 +2,7 @@
 // may not leave an OpenMP region), and it is the first chunk's, whatever the threads;
 // the threads' shares of the chunks.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <atomic>
@@ -11,8 +12,6 @@
 #include <vector>
 
 #include "engine/parallel.hpp"
-
-#include <omp.h>
 
 using namespace bedload;
 

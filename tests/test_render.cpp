@@ -1,4 +1,4 @@
-// The renderer (issue 4): pixel probes on synthetic run files, the strip's layout, movies,
+// The renderer (docs/render.md): pixel probes on synthetic run files, the strip's layout, movies,
 // determinism and the bad inputs.
 #include <H5Cpp.h>
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// The validation report (issue 5): a real browser loads it, the PDF has content on every
+// The validation report (docs/report.md): a real browser loads it, the PDF has content on every
 // page, figures are complete and restylable, bad input gets a one-line error, and an
 // incomplete run is shown in red and never averaged in.
 #include <H5Cpp.h>
@@ -952,7 +952,7 @@ TEST(BenchTargets, RatiosAgainstTheirTargets) {
     EXPECT_NE(scale_i.measured.find("36 M/s ÷ 24 M/s"), std::string::npos) << scale_i.measured;
     const auto& ap = target_named(t, "All-pairs");
     EXPECT_NEAR(ap.value, 6.0e7 / 1.0e6, 1e-9);
-    EXPECT_FALSE(ap.pass.has_value()) << "the issue sets no target for all pairs";
+    EXPECT_FALSE(ap.pass.has_value()) << "there is no target for all pairs";
     EXPECT_NE(ap.note.find("N = 10<sup>3</sup>: 5"), std::string::npos) << ap.note;
     const auto& mem = target_named(t, "Memory per particle");
     EXPECT_DOUBLE_EQ(mem.value, 150.0);

@@ -1,4 +1,4 @@
-// The run file is readable outside our code (spec 4): h5py (Debian's python3-h5py)
+// The run file is readable outside our code: h5py (Debian's python3-h5py)
 // and h5dump (hdf5-tools) read the same values as our reader, the layout of
 // docs/run-file.md, units as attributes, and a stored scene that loads.
 #include <gtest/gtest.h>
@@ -7,8 +7,8 @@
 #include <nlohmann/json.hpp>
 #include <regex>
 
-#include "engine/run_file.hpp"
 #include "core/scene.hpp"
+#include "engine/run_file.hpp"
 #include "test_util.hpp"
 
 using namespace bedload;

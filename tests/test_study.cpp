@@ -1,4 +1,4 @@
-// The accuracy study (issue 6): its file format, its statistics helpers, what it
+// The accuracy study (docs/accuracy.md): its file format, its statistics helpers, what it
 // measures about the contact timings, and `bedload study accuracy` end to end.
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
-// Results do not depend on the OpenMP thread count (issue "performance at scale": on 2
-// threads, results bitwise-identical to the one-thread run), nor on the order of the
+// Results do not depend on the OpenMP thread count (on 2 threads, results are
+// bitwise-identical to the one-thread run), nor on the order of the
 // particles in storage (storage_order.hpp). A group at table 1's density
 // (8 particles per 0.2123 m) is stepped on 1 and on 2 threads from the same start; the
 // states (x, y, u, v) must agree bit for bit and so must the contact counters and the
@@ -8,6 +8,7 @@
 // N they run in tiles fused into the integrator's pass, checked the same two ways.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <cstdio>
 #include <cstring>
@@ -17,12 +18,9 @@
 #include "engine/rng.hpp"
 #include "engine/simulation.hpp"
 
-#include <omp.h>
-
 using namespace bedload;
 
 namespace {
-
 
 struct Case {
     int n;
@@ -264,8 +262,8 @@ TEST_P(Threads, SortedStorageGivesTheUnsortedBits) {
     expect_same(c, unsorted, sorted, "storage never sorted vs sorted every 16 steps");
 }
 
-// 20000: the issue's test size. 40003: above the current engine's parallel threshold
-// (32768), and neither a multiple of 8 (SIMD lanes) nor even (the thread split). Open
+// 20000: above the parallel threshold with few chunks. 40003: above the current engine's parallel
+// threshold (32768), and neither a multiple of 8 (SIMD lanes) nor even (the thread split). Open
 // ends: no periodic image, so the first lane or tile starts at the domain's end.
 INSTANTIATE_TEST_SUITE_P(Group, Threads,
                          ::testing::Values(Case{20000, CollisionTiming::paper, 50},

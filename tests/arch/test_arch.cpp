@@ -1,7 +1,7 @@
-// Results do not depend on the instruction set beyond stated tolerances (issue "performance
-// at scale"; docs/build.md). This build's CLI and the other instruction set's CLI (native
-// against portable = x86-64-v2; built in its own tree by the ArchCompare setup test, or by
-// `make test`) run the same short scenes, and their run files are compared.
+// Results do not depend on the instruction set beyond stated tolerances (docs/build.md). This
+// build's CLI and the other instruction set's CLI (native against portable = x86-64-v2; built in
+// its own tree by the ArchCompare setup test, or by `make test`) run the same short scenes, and
+// their run files are compared.
 //
 // The two builds differ in the last bits from the first step: -march=native contracts a*b+c
 // into FMA, and libmvec's vector log/exp differ between AVX-512 and SSE (within 4 ulp). The
@@ -26,9 +26,9 @@
 #include <string>
 #include <vector>
 
+#include "core/scene.hpp"
 #include "engine/rng.hpp"
 #include "engine/run_file.hpp"
-#include "core/scene.hpp"
 #include "tests/test_util.hpp"
 
 namespace fs = std::filesystem;

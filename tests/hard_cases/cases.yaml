@@ -1,4 +1,4 @@
-# The hard-case suite (spec 3, issue 6): each case is a scene in this directory,
+# The hard-case suite (`bedload study hardcases`): each case is a scene in this directory,
 # optional --set overrides, the steps of the short (make test) and long (make
 # nightly) versions, and the tolerances of its checks. Every case checks: the run
 # completes, no NaN/Inf, N constant, residual overlap <= overlap_tolerance_d (in d),

@@ -1,4 +1,4 @@
-# Dense bed load (spec 3): tau* = 1, u* = sqrt((s - 1) g d), N from MPM: many
+# Dense bed load: tau* = 1, u* = sqrt((s - 1) g d), N from MPM: many
 # collisions per step, three or more bodies at once.
 scene: hard-dense-bed-load
 mode: group

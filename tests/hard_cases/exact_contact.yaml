@@ -1,4 +1,4 @@
-# A particle placed exactly in contact with another (spec 3): centres d apart,
+# A particle placed exactly in contact with another: centres d apart,
 # approaching head-on in still water without forces. The pair collides at the very
 # start of the step (r_c = 0), once, and separates with no overlap left.
 scene: hard-exact-contact

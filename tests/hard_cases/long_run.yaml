@@ -1,4 +1,4 @@
-# A very long run (spec 3): the table-1 group (N from MPM) for 10^6 steps in the
+# A very long run: the table-1 group (N from MPM) for 10^6 steps in the
 # nightly suite; no NaN or Inf, bounded energy, no overlap in `ordered` timing.
 scene: hard-long-run
 mode: group

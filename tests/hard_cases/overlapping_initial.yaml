@@ -1,4 +1,4 @@
-# Overlapping initial positions (spec 3): a clear error, before any step.
+# Overlapping initial positions: a clear error, before any step.
 scene: hard-overlapping-initial
 mode: group
 flow: {u_star: 0.0}

@@ -1,4 +1,4 @@
-# Pair collisions (spec 3): a grazing hit, impact parameter 0.999 d, in still water
+# Pair collisions: a grazing hit, impact parameter 0.999 d, in still water
 # without forces; `ordered` timing finds it along the chords even where the end-of-step
 # overlap test (eq. 5) would miss it.
 scene: hard-pair-grazing

@@ -1,4 +1,4 @@
-# The periodic boundary (spec 3): a pair straddling x = L collides across it, and a
+# The periodic boundary: a pair straddling x = L collides across it, and a
 # third bead crosses the boundary upstream (u < 0), in still water without forces.
 scene: hard-periodic-boundary
 mode: group

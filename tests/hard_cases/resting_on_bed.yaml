@@ -1,4 +1,4 @@
-# A particle resting on the bed with v = 0 (spec 3): its centre at the contact level
+# A particle resting on the bed with v = 0: its centre at the contact level
 # y = d/2 in still water, over the geometric bed. It may settle into a hollow between
 # two grains (centre at (sqrt(3)/2 - 1/2) d = 0.366 d) but never sinks into the bed,
 # the stop criterion ends each settling, and the pick-up at u* = 0 relaunches it at rest.

@@ -1,4 +1,4 @@
-# Stiff drag (spec 3): d = 50 um glass at the paper's dt = 0.002 s. The drag
+# Stiff drag: d = 50 um glass at the paper's dt = 0.002 s. The drag
 # relaxation time tau_p = (s + C_M) d^2 / (18 nu) = 0.43 ms, so dt / tau_p = 4.6,
 # beyond classical RK4's stability limit (k dt < 2.79): plain rk4 diverges here.
 scene: hard-stiff-drag

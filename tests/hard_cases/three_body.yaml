@@ -1,4 +1,4 @@
-# Three bodies in one step (spec 3): three beads converging on one point at 1 m/s
+# Three bodies in one step: three beads converging on one point at 1 m/s
 # in still water without forces; every pair meets inside the same step.
 scene: hard-three-body
 mode: group

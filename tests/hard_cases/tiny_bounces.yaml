@@ -1,4 +1,4 @@
-# Repeated tiny bounces (spec 3): a bead dropped from 2 d onto a flat bed (the
+# Repeated tiny bounces: a bead dropped from 2 d onto a flat bed (the
 # sequence model with alpha = 0) in still water, restitution 0.9, and a stop
 # protrusion of only 0.001 d, so it bounces some thirty times, down to bounces
 # shorter than a step, before the stop criterion ends the saltation. `dense` timing:

@@ -1,4 +1,4 @@
-# Relative velocity exactly zero (spec 3): two beads side by side in exact contact,
+# Relative velocity exactly zero: two beads side by side in exact contact,
 # moving with the same velocity in still water without forces. The pair never
 # approaches, so no collision may happen, and the normal of a zero relative velocity
 # must not produce NaN.

@@ -1,4 +1,4 @@
-# Zero slip (spec 3, relative velocity exactly zero): a bead at rest in still water,
+# Zero slip (relative velocity exactly zero): a bead at rest in still water,
 # so w = U - u = 0 and Re = 0. The drag coefficient 24/Re must never be formed: the
 # bead stays exactly at rest, with no NaN.
 scene: hard-zero-slip
