@@ -39,10 +39,15 @@ find_package(CLI11 REQUIRED)
 # The thread tests would pass vacuously on one thread: OpenMP is required.
 find_package(OpenMP REQUIRED)
 
-execute_process(COMMAND git describe --always --dirty --tags
-                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE BEDLOAD_GIT_VERSION OUTPUT_STRIP_TRAILING_WHITESPACE
-                ERROR_QUIET)
+# The version's git part: `git describe` at configure time, unless given with
+# -DBEDLOAD_GIT_VERSION=... (a source tree without git, or a tree reconfigured without
+# recompiling everything: every target sees the version).
+if(NOT BEDLOAD_GIT_VERSION)
+  execute_process(COMMAND git describe --always --dirty --tags
+                  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                  OUTPUT_VARIABLE BEDLOAD_GIT_VERSION OUTPUT_STRIP_TRAILING_WHITESPACE
+                  ERROR_QUIET)
+endif()
 if(NOT BEDLOAD_GIT_VERSION)
   set(BEDLOAD_GIT_VERSION "unknown")
 endif()

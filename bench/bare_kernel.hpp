@@ -17,7 +17,7 @@ namespace bedload::bench {
 // ln(max(arg, 1)) so that the loop has no branch and calls the vector log.
 // Like the engine's kernel it reads the start-of-step state and writes the end-of-step
 // arrays, and every step starts from the same saltating states. (Advancing in place with no
-// bed, the grains would fall for ever and u decay into subnormals, which cost ~4x here.)
+// bed, the grains would fall for ever and u decay into subnormal numbers, which are slow.)
 struct BareKernel {
     std::vector<double> x, y, u, v, x_end, y_end, u_end, v_end;
     double dt, quad, lin, grav, uk, y0, c30;

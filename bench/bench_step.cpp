@@ -362,7 +362,7 @@ void register_all() {
                                 fmt::format("{:.6g}", kTable1Density * kDenseFactor));
     benchmark::AddCustomContext("spin_up_steps", std::to_string(kSpinUpSteps));
     // Unbound, the one-thread benchmarks migrate between the cores and lose their caches
-    // (about 30 % at N = 1e5 here): `make bench` binds the threads to cores.
+    // (docs/bench.md): `make bench` binds the threads to cores.
     const char* bind = std::getenv("OMP_PROC_BIND");
     const char* places = std::getenv("OMP_PLACES");
     benchmark::AddCustomContext("omp_proc_bind", bind ? bind : "(unset)");

@@ -12,7 +12,11 @@ include(GoogleTest)
 # instruction set); `make test` runs both. The slow GoogleTest cases, as a gtest filter;
 # every other case of bedload_tests is fast. Labels.EveryTestHasExactlyOneTier checks.
 set(BEDLOAD_SLOW_TESTS
-    @SLOW@)
+    ReportBrowser.*
+    ReportPdf.*
+    ReportHtml.*
+    ReportFigures.*
+    Group/Threads.*)
 list(JOIN BEDLOAD_SLOW_TESTS ":" _slow_filter)
 gtest_discover_tests(bedload_tests TEST_FILTER "${_slow_filter}" DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS slow TIMEOUT 600)
