@@ -7,16 +7,29 @@ target_compile_definitions(bedload_tests PRIVATE
   BEDLOAD_SOURCE_DIR="${CMAKE_SOURCE_DIR}" BEDLOAD_BINARY="$<TARGET_FILE:bedload>")
 include(GoogleTest)
 
-# Two tiers, one label each: `ctest -L fast` (under a minute on 2 cores, the tests to run
-# after every change) and `ctest -L slow` (long runs, the browser and the PDF, the other
-# instruction set); `make test` runs both. The slow GoogleTest cases, as a gtest filter;
-# every other case of bedload_tests is fast. Labels.EveryTestHasExactlyOneTier checks.
+# Two tiers, one label each: `ctest -L fast` (about a minute on 2 shared cores, the tests
+# to run after every change) and `ctest -L slow`; `make test` runs both. Slow are the
+# tests that drive the CLI or outside tools (h5dump, h5py, ffmpeg, a browser) as
+# processes, render, write the report, or step tens of thousands of particles; every
+# other case of bedload_tests is fast. The list is a gtest filter, by suite where a whole
+# suite is slow. Labels.EveryTestHasExactlyOneTier checks that no test has two or none.
 set(BEDLOAD_SLOW_TESTS
-    ReportBrowser.*
-    ReportPdf.*
-    ReportHtml.*
-    ReportFigures.*
-    Group/Threads.*)
+    Report*.*
+    Cases/ReportBadInput.*
+    BenchTargets.CostFigureHasAFamilyPerLineAndTheBareKernelAsReference
+    Cli*.*
+    RenderTest.*
+    RunFileExternal.*
+    RunFileWide.*
+    StorageOrder.*
+    NoAllocation.*
+    StudyCli.*
+    Examples.*
+    HardCases.CliWritesTheChecksJsonOfSpec4
+    HardCases.AFailedCheckFailsTheCommandButKeepsTheJson
+    Cases/HardCaseSuite.*
+    Group/Threads.*
+    Threads/BroadPhaseOrder.*)
 list(JOIN BEDLOAD_SLOW_TESTS ":" _slow_filter)
 gtest_discover_tests(bedload_tests TEST_FILTER "${_slow_filter}" DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS slow TIMEOUT 600)

@@ -17,6 +17,7 @@
 
 #include "engine/rng.hpp"
 #include "engine/simulation.hpp"
+#include "tests/fixtures/table1_group.hpp"
 
 using namespace bedload;
 
