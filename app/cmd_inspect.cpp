@@ -1,4 +1,4 @@
-// bedload inspect RUN.h5: the run file as one JSON object (spec 4).
+// bedload inspect RUN.h5: the run file as one JSON object (its keys: README.md).
 #include <fmt/format.h>
 
 #include <cmath>
@@ -121,7 +121,7 @@ json inspect_json(const std::string& path) {
 
 void register_inspect(CLI::App& app) {
     auto path = std::make_shared<std::string>();
-    CLI::App* cmd = app.add_subcommand("inspect", "Print a run file as JSON (spec 4)");
+    CLI::App* cmd = app.add_subcommand("inspect", "Print a run file as JSON");
     cmd->add_option("run", *path, "RUN.h5 (or RUN.h5.part)")->required();
     cmd->callback([path]() { std::cout << inspect_json(*path).dump(2) << "\n"; });
 }
