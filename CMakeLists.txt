@@ -39,26 +39,26 @@ find_package(CLI11 REQUIRED)
 # The thread tests would pass vacuously on one thread: OpenMP is required.
 find_package(OpenMP REQUIRED)
 
-execute_process(COMMAND git describe --always --dirty --tags
-                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE BEDLOAD_GIT_VERSION OUTPUT_STRIP_TRAILING_WHITESPACE
-                ERROR_QUIET)
+# The version's git part: `git describe` at configure time, unless given with
+# -DBEDLOAD_GIT_VERSION=... (a source tree without git, or a tree reconfigured without
+# recompiling everything: every target sees the version).
+if(NOT BEDLOAD_GIT_VERSION)
+  execute_process(COMMAND git describe --always --dirty --tags
+                  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                  OUTPUT_VARIABLE BEDLOAD_GIT_VERSION OUTPUT_STRIP_TRAILING_WHITESPACE
+                  ERROR_QUIET)
+endif()
 if(NOT BEDLOAD_GIT_VERSION)
   set(BEDLOAD_GIT_VERSION "unknown")
 endif()
 
+# The stages in the order they depend on each other; app/ links every stage into the CLI.
 add_subdirectory(core)
 add_subdirectory(engine)
+add_subdirectory(render)
+add_subdirectory(report)
 add_subdirectory(app)
-if(EXISTS ${CMAKE_SOURCE_DIR}/render/CMakeLists.txt)
-  add_subdirectory(render)
-endif()
-if(EXISTS ${CMAKE_SOURCE_DIR}/report/CMakeLists.txt)
-  add_subdirectory(report)
-endif()
 
 enable_testing()
 add_subdirectory(tests)
-if(EXISTS ${CMAKE_SOURCE_DIR}/bench/CMakeLists.txt)
-  add_subdirectory(bench)
-endif()
+add_subdirectory(bench)

@@ -1,5 +1,6 @@
 // bedload run SCENE.yaml|RUN.h5 -o RUN.h5 [--set key.path=value]...
 #include <fmt/format.h>
+#include <omp.h>
 
 #include <atomic>
 #include <csignal>
@@ -8,10 +9,6 @@
 #include "app/commands.hpp"
 #include "engine/run_file.hpp"
 #include "engine/simulation.hpp"
-
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 
 namespace bedload::app {
 
@@ -49,9 +46,7 @@ void register_run(CLI::App& app) {
         } else {
             scene = load_scene_file(opts->input, opts->overrides);
         }
-#ifdef _OPENMP
         if (opts->threads > 0) omp_set_num_threads(opts->threads);
-#endif
         RunFileWriter writer(opts->output);  // fails here, before the run, if unwritable
         writer.watch_interrupt(&g_interrupt);
         std::signal(SIGINT, on_signal);
