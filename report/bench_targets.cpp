@@ -41,6 +41,7 @@ std::string why_missing(const Bench& b, const std::string& base, long long n) {
 // One benchmark row of a ratio: its family, particle count (-1: none in the name) and threads.
 // kBare stands for the run's bare-kernel family, whatever its name.
 constexpr const char* kBare = "";
+constexpr long long kEachN = -2;  // a side's N when its target is measured at each of several
 struct Side {
     const char* base;
     long long n;
@@ -66,11 +67,12 @@ std::string side_name(const Bench& b, const Side& s) {
 struct RatioTarget {
     const char* quantity;
     Side num, den;
-    bool throughput;
-    std::string target;
-    std::optional<double> lo, hi;
-    std::string note;
+    bool throughput = false;  // a ratio of throughputs, else of costs per particle-step
+    std::string target = "";
+    std::optional<double> lo = {}, hi = {};  // the target's bounds; none: no verdict
+    std::string note = "";
     std::string (*more_note)(const Bench&) = nullptr;  // appended to the note, when not ""
+    std::vector<long long> each_n = {};                // one row at each N, for the sides at kEachN
 };
 
 // A ratio one benchmark measured itself, read from its counter `key` (the Ratios/ benchmarks:
@@ -81,9 +83,10 @@ struct CounterTarget {
     const char* key;
     const char* num_key;
     const char* den_key;
-    std::string target;
-    std::optional<double> lo, hi;
+    std::string target = "";
+    std::optional<double> lo = {}, hi = {};
     void (*annotate)(const BenchRow&, BenchTarget&) = nullptr;  // more of the row's counters
+    std::vector<long long> each_n = {};  // one row at each N, for the sides at kEachN
 };
 
 // A target that is neither: its own function.
@@ -326,173 +329,136 @@ BenchTarget trajectory_target(const Bench& b, const char* kind) {
 
 constexpr const char* kThreads = "Step/full_physics_threads";
 constexpr const char* kInterleaved = "Ratios/interleaved";
-const std::string kTwoThreadsNote = "bitwise identity of the two is tests/test_threads.cpp";
-const std::string kShuffledNote =
-    "≈ 1: the engine sorts its storage into x order every few steps "
-    "(engine/storage_order.hpp)";
-const char* const kTwoThreads = "Two OpenMP threads against one, N = {} (throughput)";
-const char* const kTwoThreadsInterleaved = "Two OpenMP threads against one, N = {}, interleaved";
-const char* const kShuffled =
-    "Unsorted start (index order unrelated to x order) against a sorted one, N = {} (cost)";
-const char* const kStorageSort =
-    "Storage sorted into x order every few steps against never, from a shuffled start, N = {}, "
-    "interleaved (throughput)";
 
 // The targets table, in its order: the targets, then what is measured without one.
 const TargetRow kTargetRows[] = {
-    RatioTarget{"Throughput at N = 10<sup>5</sup>, one core: the paper's physics against the bare "
-                "RK4 kernel",
-                {kFull, kN5},
-                {kBare, kN5},
-                true,
-                fmt::format("≥ 0.36 (50 M/s at a {:.0f} M/s bare kernel)", kIssueBareRate / 1e6),
-                0.36,
-                std::nullopt,
-                "the headline target, as a ratio measured in this run"},
+    RatioTarget{
+        .quantity = "Throughput at N = 10<sup>5</sup>, one core: the paper's physics against the "
+                    "bare RK4 kernel",
+        .num = {kFull, kN5},
+        .den = {kBare, kN5},
+        .throughput = true,
+        .target = fmt::format("≥ 0.36 (50 M/s at a {:.0f} M/s bare kernel)", kIssueBareRate / 1e6),
+        .lo = 0.36,
+        .note = "the headline target, as a ratio measured in this run"},
     OtherTarget{lammps_target},
-    CounterTarget{"Throughput at N = 10<sup>5</sup>, one core, against the bare kernel, "
-                  "interleaved with it",
-                  {kInterleaved, kN5},
-                  "one_thread_to_bare",
-                  "one_thread_per_s",
-                  "bare_per_s",
-                  "≥ 0.36",
-                  0.36,
-                  std::nullopt},
-    RatioTarget{"Cost per particle-step at N = 10<sup>6</sup> against N = 10<sup>4</sup> (O(N))",
-                {kFull, kN6},
-                {kFull, kN4},
-                false,
-                "≤ 1.3",
-                std::nullopt,
-                1.3,
-                ""},
-    CounterTarget{"Cost per particle-step at N = 10<sup>6</sup> against N = 10<sup>4</sup>, the "
-                  "two interleaved",
-                  {"Ratios/scaling_1e6_to_1e4", -1},
-                  "cost_ratio",
-                  "small_per_s",
-                  "large_per_s",
-                  "≤ 1.3",
-                  std::nullopt,
-                  1.3},
-    CounterTarget{"Cost per particle-step at N = 10<sup>6</sup> against N = 10<sup>4</sup>, the "
-                  "dense flow (ten times table 1's collisions a particle), the two interleaved",
-                  {"Ratios/scaling_1e6_to_1e4_dense", -1},
-                  "cost_ratio",
-                  "small_per_s",
-                  "large_per_s",
-                  "none (table 1's is the target)",
-                  std::nullopt,
-                  std::nullopt},
-    RatioTarget{kTwoThreads,
-                {kThreads, kN5, 2},
-                {kThreads, kN5, 1},
-                true,
-                "≥ 1.7",
-                1.7,
-                std::nullopt,
-                kTwoThreadsNote},
-    RatioTarget{kTwoThreads,
-                {kThreads, kN6, 2},
-                {kThreads, kN6, 1},
-                true,
-                "≥ 1.7",
-                1.7,
-                std::nullopt,
-                kTwoThreadsNote},
-    CounterTarget{kTwoThreadsInterleaved,
-                  {kInterleaved, kN5},
-                  "two_threads_to_one",
-                  "two_threads_per_s",
-                  "one_thread_per_s",
-                  "≥ 1.7",
-                  1.7,
-                  std::nullopt,
-                  annotate_two_threads},
-    CounterTarget{kTwoThreadsInterleaved,
-                  {kInterleaved, kN6},
-                  "two_threads_to_one",
-                  "two_threads_per_s",
-                  "one_thread_per_s",
-                  "≥ 1.7",
-                  1.7,
-                  std::nullopt,
-                  annotate_two_threads},
-    RatioTarget{"All-pairs detection against the sorted sweep, N = 10<sup>4</sup> (cost)",
-                {"Step/all_pairs", kN4},
-                {kFull, kN4},
-                false,
-                "— (the broad phase's baseline)",
-                std::nullopt,
-                std::nullopt,
-                "",
-                all_pairs_at_small_n},
+    CounterTarget{.quantity = "Throughput at N = 10<sup>5</sup>, one core, against the bare "
+                              "kernel, interleaved with it",
+                  .row = {kInterleaved, kN5},
+                  .key = "one_thread_to_bare",
+                  .num_key = "one_thread_per_s",
+                  .den_key = "bare_per_s",
+                  .target = "≥ 0.36",
+                  .lo = 0.36},
+    RatioTarget{.quantity = "Cost per particle-step at N = 10<sup>6</sup> against N = "
+                            "10<sup>4</sup> (O(N))",
+                .num = {kFull, kN6},
+                .den = {kFull, kN4},
+                .target = "≤ 1.3",
+                .hi = 1.3},
+    CounterTarget{.quantity = "Cost per particle-step at N = 10<sup>6</sup> against N = "
+                              "10<sup>4</sup>, the two interleaved",
+                  .row = {"Ratios/scaling_1e6_to_1e4", -1},
+                  .key = "cost_ratio",
+                  .num_key = "small_per_s",
+                  .den_key = "large_per_s",
+                  .target = "≤ 1.3",
+                  .hi = 1.3},
+    CounterTarget{.quantity = "Cost per particle-step at N = 10<sup>6</sup> against N = "
+                              "10<sup>4</sup>, the dense flow (ten times table 1's collisions a "
+                              "particle), the two interleaved",
+                  .row = {"Ratios/scaling_1e6_to_1e4_dense", -1},
+                  .key = "cost_ratio",
+                  .num_key = "small_per_s",
+                  .den_key = "large_per_s",
+                  .target = "none (table 1's is the target)"},
+    RatioTarget{.quantity = "Two OpenMP threads against one, N = {} (throughput)",
+                .num = {kThreads, kEachN, 2},
+                .den = {kThreads, kEachN, 1},
+                .throughput = true,
+                .target = "≥ 1.7",
+                .lo = 1.7,
+                .note = "bitwise identity of the two is tests/test_threads.cpp",
+                .each_n = {kN5, kN6}},
+    CounterTarget{.quantity = "Two OpenMP threads against one, N = {}, interleaved",
+                  .row = {kInterleaved, kEachN},
+                  .key = "two_threads_to_one",
+                  .num_key = "two_threads_per_s",
+                  .den_key = "one_thread_per_s",
+                  .target = "≥ 1.7",
+                  .lo = 1.7,
+                  .annotate = annotate_two_threads,
+                  .each_n = {kN5, kN6}},
+    RatioTarget{.quantity = "All-pairs detection against the sorted sweep, N = 10<sup>4</sup> "
+                            "(cost)",
+                .num = {"Step/all_pairs", kN4},
+                .den = {kFull, kN4},
+                .target = "— (the broad phase's baseline)",
+                .more_note = all_pairs_at_small_n},
     OtherTarget{memory_target},
     OtherTarget{allocations_target},
     OtherTarget{group_run_target},
-    RatioTarget{kShuffled,
-                {"Step/full_physics_shuffled", kN5},
-                {kFull, kN5},
-                false,
-                "—",
-                std::nullopt,
-                std::nullopt,
-                kShuffledNote},
-    RatioTarget{kShuffled,
-                {"Step/full_physics_shuffled", kN6},
-                {kFull, kN6},
-                false,
-                "—",
-                std::nullopt,
-                std::nullopt,
-                kShuffledNote},
-    CounterTarget{kStorageSort,
-                  {"Ratios/storage_sort", kN5},
-                  "sorted_to_unsorted",
-                  "sorted_per_s",
-                  "unsorted_per_s",
-                  "— (engine/storage_order.hpp)",
-                  std::nullopt,
-                  std::nullopt},
-    CounterTarget{kStorageSort,
-                  {"Ratios/storage_sort", kN6},
-                  "sorted_to_unsorted",
-                  "sorted_per_s",
-                  "unsorted_per_s",
-                  "— (engine/storage_order.hpp)",
-                  std::nullopt,
-                  std::nullopt},
-    CounterTarget{"Dense flow: the pair sweep by offset against one place at a time, N = "
-                  "10<sup>5</sup>, interleaved (throughput)",
-                  {"Ratios/sweep_by_offset", kN5},
-                  "by_offset_to_by_place",
-                  "by_offset_per_s",
-                  "by_place_per_s",
-                  "— (the same run; engine/scheduler.cpp)",
-                  std::nullopt,
-                  std::nullopt},
-    RatioTarget{"Dense (τ* = 1, 10× the density) against dilute, N = 10<sup>5</sup> (cost)",
-                {"Step/dense", kN5},
-                {kFull, kN5},
-                false,
-                "—",
-                std::nullopt,
-                std::nullopt,
-                "",
-                dense_collisions},
-    RatioTarget{"<code>ordered</code> contact timing against <code>paper</code>, N = "
-                "10<sup>5</sup> (cost)",
-                {"Step/full_physics_ordered", kN5},
-                {kFull, kN5},
-                false,
-                "—",
-                std::nullopt,
-                std::nullopt,
-                ""},
+    RatioTarget{.quantity = "Unsorted start (index order unrelated to x order) against a sorted "
+                            "one, N = {} (cost)",
+                .num = {"Step/full_physics_shuffled", kEachN},
+                .den = {kFull, kEachN},
+                .target = "—",
+                .note = "≈ 1: the engine sorts its storage into x order every few steps "
+                        "(engine/storage_order.hpp)",
+                .each_n = {kN5, kN6}},
+    CounterTarget{.quantity = "Storage sorted into x order every few steps against never, from a "
+                              "shuffled start, N = {}, interleaved (throughput)",
+                  .row = {"Ratios/storage_sort", kEachN},
+                  .key = "sorted_to_unsorted",
+                  .num_key = "sorted_per_s",
+                  .den_key = "unsorted_per_s",
+                  .target = "— (engine/storage_order.hpp)",
+                  .each_n = {kN5, kN6}},
+    CounterTarget{.quantity = "Dense flow: the pair sweep by offset against one place at a time, "
+                              "N = 10<sup>5</sup>, interleaved (throughput)",
+                  .row = {"Ratios/sweep_by_offset", kN5},
+                  .key = "by_offset_to_by_place",
+                  .num_key = "by_offset_per_s",
+                  .den_key = "by_place_per_s",
+                  .target = "— (the same run; engine/scheduler.cpp)"},
+    RatioTarget{.quantity = "Dense (τ* = 1, 10× the density) against dilute, N = 10<sup>5</sup> "
+                            "(cost)",
+                .num = {"Step/dense", kN5},
+                .den = {kFull, kN5},
+                .target = "—",
+                .more_note = dense_collisions},
+    RatioTarget{.quantity = "<code>ordered</code> contact timing against <code>paper</code>, N = "
+                            "10<sup>5</sup> (cost)",
+                .num = {"Step/full_physics_ordered", kN5},
+                .den = {kFull, kN5},
+                .target = "—"},
     OtherTarget{[](const Bench& b) { return trajectory_target(b, "double"); }},
     OtherTarget{[](const Bench& b) { return trajectory_target(b, "float32"); }},
 };
+
+std::vector<Side*> sides_of(RatioTarget& t) {
+    return {&t.num, &t.den};
+}
+std::vector<Side*> sides_of(CounterTarget& t) {
+    return {&t.row};
+}
+
+// A target as measured at each of its N: copies with the sides at kEachN set to that N.
+template <typename Target>
+std::vector<Target> at_each_n(const Target& t) {
+    if (t.each_n.empty()) return {t};
+    std::vector<Target> out;
+    for (long long n : t.each_n) {
+        Target copy = t;
+        for (Side* side : sides_of(copy))
+            if (side->n == kEachN) side->n = n;
+        out.push_back(copy);
+    }
+    return out;
+}
+std::vector<OtherTarget> at_each_n(const OtherTarget& t) {
+    return {t};
+}
 
 }  // namespace
 
@@ -521,7 +487,11 @@ const BenchRow* bare_reference(const Bench& bench) {
 std::vector<BenchTarget> bench_targets(const Bench& b) {
     std::vector<BenchTarget> out;
     for (const TargetRow& row : kTargetRows)
-        out.push_back(std::visit([&](const auto& target) { return measure(b, target); }, row));
+        std::visit(
+            [&](const auto& target) {
+                for (const auto& t : at_each_n(target)) out.push_back(measure(b, t));
+            },
+            row);
     return out;
 }
 
