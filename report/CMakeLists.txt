@@ -1,4 +1,4 @@
-# The validation report (spec 4, issue 5): HTML + PDF from run files, figures by gnuplot.
+# The validation report (docs/report.md): HTML + PDF from run files, figures by gnuplot.
 file(GLOB BEDLOAD_REPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(bedload_report STATIC ${BEDLOAD_REPORT_SOURCES})
 find_package(nlohmann_json REQUIRED)

@@ -1,5 +1,5 @@
 // The numbers the report states: estimates with block uncertainties, the tests of the
-// paper's findings (spec 1.8), hop statistics and the published comparisons.
+// paper's findings (docs/report.md), hop statistics and the published comparisons.
 #pragma once
 #include <string>
 #include <vector>
@@ -68,6 +68,7 @@ struct InflectionFit {
 };
 InflectionFit fit_inflection(const Profile& p);
 
+// The paper's six findings tested on the two profiles (the table of tests: report/findings.cpp).
 std::vector<Finding> evaluate_findings(const FindingInputs& in);
 
 // Hop-distribution summaries.

@@ -1,4 +1,4 @@
-// The performance targets (issue "performance at scale") as ratios measured in one
+// The performance targets (docs/report.md, "Cost against N") as ratios measured in one
 // benchmark run (`make bench`), each against its target. The machine is noisy, so every
 // figure is a ratio to a baseline in the same run; the LAMMPS figure is a quoted anchor.
 #pragma once
@@ -12,7 +12,7 @@ namespace bedload::report {
 
 // Quoted, not measured: LAMMPS on one core of this machine [particle-steps/s].
 inline constexpr double kLammpsAnchor = 16.6e6;
-// The issue's absolute target at N = 1e5 [particle-steps/s], and the bare kernel it assumed.
+// The absolute target at N = 1e5 [particle-steps/s], and the bare-kernel rate it assumes.
 inline constexpr double kTargetRate = 50e6;
 inline constexpr double kIssueBareRate = 138e6;
 
@@ -21,7 +21,7 @@ struct BenchTarget {
     std::string compared;      // the benchmarks it is computed from (HTML)
     double value = kNaN;       // the measured ratio or value
     std::string measured;      // formatted, "not measured" when a benchmark is missing
-    std::string target;        // HTML, "—" when the issue sets none
+    std::string target;        // HTML, "—" when there is none
     std::optional<bool> pass;  // nullopt: no target, or not measured
     std::string note;          // HTML
 };

@@ -1,5 +1,5 @@
-// The report's optional inputs (spec 4), each with its fixed file names. An input that
-// is given but missing or invalid is a one-line InputError; an absent one is nullopt.
+// The report's optional inputs (docs/report.md, Inputs), each with its fixed file names. An input
+// that is given but missing or invalid is a one-line InputError; an absent one is nullopt.
 #pragma once
 #include <map>
 #include <nlohmann/json.hpp>

@@ -23,7 +23,7 @@ Figure plot_sensitivity(const Sweep& sweep, const RunData* baseline, bool pdf);
 Figure plot_pareto(const Study& study);
 Figure plot_cost_vs_n(const Bench& bench);
 
-// Log-law fluid velocity U/u* at height y/d for a scene (spec 1.1).
+// The rough-wall log law U/u* at height y/d for a scene.
 double log_law_over_ustar(const Scene& s, double y_over_d);
 // A tic step from {1, 2, 2.5, 5} x 10^k giving about `ticks` intervals up to `max`.
 double nice_step(double max, int ticks = 4);

@@ -1,4 +1,4 @@
-// `bedload report`: the validation report (spec 4, issue 5), DIR/index.html and
+// `bedload report`: the validation report (docs/report.md), DIR/index.html and
 // DIR/report.pdf (the same page printed by headless Chromium), with every figure under
 // DIR/figures/ as SVG, PDF and PNG beside its gnuplot script and data.
 #pragma once
