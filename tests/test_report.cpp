@@ -575,6 +575,20 @@ TEST(ReportHtml, OptionalInputsAppearWhenGiven) {
     EXPECT_TRUE(fs::exists(out / "index.html"));
 }
 
+// The report's readers have the page and docs/, not the project's working spec or its issues:
+// the page states each assumption instead of citing a section.
+TEST(ReportHtml, CitesNoSpecSectionOrIssue) {
+    NEED_FIXTURE();
+    const std::regex citation(R"re(\b(spec|issue) [0-9]|\(spec\)|the issue\b)re",
+                              std::regex::icase);
+    for (const auto& dir : {fx.full, fx.extras, fx.partial}) {
+        const std::string html = slurp(dir / "index.html");
+        std::smatch m;
+        EXPECT_FALSE(std::regex_search(html, m, citation))
+            << dir << ": " << html.substr(std::max<std::ptrdiff_t>(0, m.position() - 80), 160);
+    }
+}
+
 TEST(ReportHtml, DeterminismCheckReRunsTheScene) {
     NEED_FIXTURE();
     const std::string html = slurp(fx.full / "index.html");
