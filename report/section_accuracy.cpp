@@ -1,8 +1,5 @@
 #include <fmt/format.h>
 
-#include <cmath>
-
-#include "core/physics.hpp"
 #include "report/sections.hpp"
 
 namespace bedload::report {
