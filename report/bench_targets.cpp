@@ -80,9 +80,12 @@ struct RatioTarget {
 struct CounterTarget {
     const char* quantity;
     Side row;
-    const char* key;
-    const char* num_key;
-    const char* den_key;
+    // The counter of the ratio, and those of its numerator's and denominator's throughputs.
+    struct {
+        const char* ratio;
+        const char* num;
+        const char* den;
+    } counters;
     std::string target = "";
     std::optional<double> lo = {}, hi = {};
     void (*annotate)(const BenchRow&, BenchTarget&) = nullptr;  // more of the row's counters
@@ -138,16 +141,16 @@ BenchTarget measure(const Bench& b, const CounterTarget& c) {
         "measured interleaved: blocks of steps of each take turns in one benchmark, so "
         "the machine's drift cancels";
     const BenchRow* r = b.find(c.row.base, c.row.n);
-    const double v = r ? r->counter(c.key) : kNaN;
+    const double v = r ? r->counter(c.counters.ratio) : kNaN;
     if (!std::isfinite(v)) {
         t.measured = "not measured";
         t.note = why_missing(b, c.row.base, c.row.n);
         return t;
     }
-    t.compared = code(r->name) + " (" + code(c.key) + ")";
+    t.compared = code(r->name) + " (" + code(c.counters.ratio) + ")";
     t.value = v;
-    t.measured = fmt::format("{:.3g} ({} ÷ {})", v, rate(r->counter(c.num_key)),
-                             rate(r->counter(c.den_key)));
+    t.measured = fmt::format("{:.3g} ({} ÷ {})", v, rate(r->counter(c.counters.num)),
+                             rate(r->counter(c.counters.den)));
     if (c.lo || c.hi) t.pass = within(v, c.lo, c.hi);
     if (c.annotate) c.annotate(*r, t);
     return t;
@@ -207,6 +210,21 @@ std::string dense_collisions(const Bench& b) {
     return "";
 }
 
+// A target row before it is measured: what it is and its target.
+BenchTarget target_row(std::string quantity, std::string target) {
+    BenchTarget t;
+    t.quantity = std::move(quantity);
+    t.target = std::move(target);
+    return t;
+}
+
+// A row whose benchmark is missing, and why.
+BenchTarget not_measured(BenchTarget t, std::string why) {
+    t.measured = "not measured";
+    t.note = std::move(why);
+    return t;
+}
+
 BenchTarget lammps_target(const Bench& b) {
     BenchTarget x;
     x.quantity =
@@ -230,18 +248,13 @@ BenchTarget lammps_target(const Bench& b) {
 }
 
 BenchTarget memory_target(const Bench& b) {
-    BenchTarget x;
-    x.quantity =
+    BenchTarget x = target_row(
         "Memory per particle at N = 10<sup>6</sup>, trajectories aside (resident "
-        "set growth over constructing and stepping an engine)";
-    x.target = "&lt; 200 B";
+        "set growth over constructing and stepping an engine)",
+        "&lt; 200 B");
     const BenchRow* m = b.find("Memory/full_physics", kN6);
     const double v = m ? m->counter("bytes_per_particle") : kNaN;
-    if (!std::isfinite(v)) {
-        x.measured = "not measured";
-        x.note = why_missing(b, "Memory/full_physics", kN6);
-        return x;
-    }
+    if (!std::isfinite(v)) return not_measured(x, why_missing(b, "Memory/full_physics", kN6));
     x.compared = code(m->name) + " (bytes_per_particle)";
     x.value = v;
     x.measured = fmt::format("{:.0f} B", v);
@@ -253,22 +266,17 @@ BenchTarget memory_target(const Bench& b) {
 }
 
 BenchTarget allocations_target(const Bench& b) {
-    BenchTarget x;
-    x.quantity =
+    BenchTarget x = target_row(
         "Allocations inside a step (operator new calls per step, the worst "
-        "<code>Step/</code> benchmark)";
-    x.target = std::string("0");  // not = "0": a false -Wrestrict of GCC 12
+        "<code>Step/</code> benchmark)",
+        "0");
     const BenchRow* worst = nullptr;
     for (const auto& r : b.rows)
         if (r.base.rfind("Step/", 0) == 0 && std::isfinite(r.counter("allocations_per_step")))
             if (!worst ||
                 r.counter("allocations_per_step") > worst->counter("allocations_per_step"))
                 worst = &r;
-    if (!worst) {
-        x.measured = "not measured";
-        x.note = "no Step benchmark reports allocations_per_step";
-        return x;
-    }
+    if (!worst) return not_measured(x, "no Step benchmark reports allocations_per_step");
     x.value = worst->counter("allocations_per_step");
     x.compared = code(worst->name);
     x.measured = fmt::format("{:.3g} per step", x.value);
@@ -277,17 +285,11 @@ BenchTarget allocations_target(const Bench& b) {
 }
 
 BenchTarget group_run_target(const Bench& b) {
-    BenchTarget x;
-    x.quantity =
-        "The table-1 group run to convergence, pre-run included (paper timing, one "
-        "thread)";
-    x.target = "&lt; 1 s";
+    BenchTarget x = target_row(
+        "The table-1 group run to convergence, pre-run included (paper timing, one thread)",
+        "&lt; 1 s");
     const BenchRow* g = b.find("GroupRun_table1/timing:0", -1);
-    if (!g) {
-        x.measured = "not measured";
-        x.note = why_missing(b, "GroupRun_table1/timing:0", -1);
-        return x;
-    }
+    if (!g) return not_measured(x, why_missing(b, "GroupRun_table1/timing:0", -1));
     x.compared = code(g->name);
     x.value = g->real_time_s;
     x.measured = fmt::format("{:.3g} s", g->real_time_s);
@@ -298,19 +300,15 @@ BenchTarget group_run_target(const Bench& b) {
 
 // A trajectory frame's cost in steps at 10^5, with its bytes on disk.
 BenchTarget trajectory_target(const Bench& b, const char* kind) {
-    BenchTarget x;
     const std::string fam = std::string("Output/trajectory_") + kind;
-    x.quantity =
-        fmt::format("Trajectory output ({}): one frame against one step, N = 10<sup>5</sup>", kind);
-    x.target = "— (stated)";
+    BenchTarget x = target_row(
+        fmt::format("Trajectory output ({}): one frame against one step, N = 10<sup>5</sup>", kind),
+        "— (stated)");
     const BenchRow* o = b.find(fam, kN5);
     const BenchRow* full5 = b.find(kFull, kN5);
     const double spf = o ? o->counter("s_per_frame") : kNaN;
-    if (!std::isfinite(spf) || !full5 || !std::isfinite(full5->real_time_s)) {
-        x.measured = "not measured";
-        x.note = !o ? why_missing(b, fam, kN5) : why_missing(b, kFull, kN5);
-        return x;
-    }
+    if (!std::isfinite(spf) || !full5 || !std::isfinite(full5->real_time_s))
+        return not_measured(x, !o ? why_missing(b, fam, kN5) : why_missing(b, kFull, kN5));
     x.compared = code(o->name) + " ÷ " + code(full5->name);
     x.value = spf / full5->real_time_s;
     x.measured = fmt::format("{:.3g} ({:.3g} ms per frame)", x.value, spf * 1e3);
@@ -345,9 +343,7 @@ const TargetRow kTargetRows[] = {
     CounterTarget{.quantity = "Throughput at N = 10<sup>5</sup>, one core, against the bare "
                               "kernel, interleaved with it",
                   .row = {kInterleaved, kN5},
-                  .key = "one_thread_to_bare",
-                  .num_key = "one_thread_per_s",
-                  .den_key = "bare_per_s",
+                  .counters = {"one_thread_to_bare", "one_thread_per_s", "bare_per_s"},
                   .target = "≥ 0.36",
                   .lo = 0.36},
     RatioTarget{.quantity = "Cost per particle-step at N = 10<sup>6</sup> against N = "
@@ -359,18 +355,14 @@ const TargetRow kTargetRows[] = {
     CounterTarget{.quantity = "Cost per particle-step at N = 10<sup>6</sup> against N = "
                               "10<sup>4</sup>, the two interleaved",
                   .row = {"Ratios/scaling_1e6_to_1e4", -1},
-                  .key = "cost_ratio",
-                  .num_key = "small_per_s",
-                  .den_key = "large_per_s",
+                  .counters = {"cost_ratio", "small_per_s", "large_per_s"},
                   .target = "≤ 1.3",
                   .hi = 1.3},
     CounterTarget{.quantity = "Cost per particle-step at N = 10<sup>6</sup> against N = "
                               "10<sup>4</sup>, the dense flow (ten times table 1's collisions a "
                               "particle), the two interleaved",
                   .row = {"Ratios/scaling_1e6_to_1e4_dense", -1},
-                  .key = "cost_ratio",
-                  .num_key = "small_per_s",
-                  .den_key = "large_per_s",
+                  .counters = {"cost_ratio", "small_per_s", "large_per_s"},
                   .target = "none (table 1's is the target)"},
     RatioTarget{.quantity = "Two OpenMP threads against one, N = {} (throughput)",
                 .num = {kThreads, kEachN, 2},
@@ -382,9 +374,7 @@ const TargetRow kTargetRows[] = {
                 .each_n = {kN5, kN6}},
     CounterTarget{.quantity = "Two OpenMP threads against one, N = {}, interleaved",
                   .row = {kInterleaved, kEachN},
-                  .key = "two_threads_to_one",
-                  .num_key = "two_threads_per_s",
-                  .den_key = "one_thread_per_s",
+                  .counters = {"two_threads_to_one", "two_threads_per_s", "one_thread_per_s"},
                   .target = "≥ 1.7",
                   .lo = 1.7,
                   .annotate = annotate_two_threads,
@@ -409,17 +399,13 @@ const TargetRow kTargetRows[] = {
     CounterTarget{.quantity = "Storage sorted into x order every few steps against never, from a "
                               "shuffled start, N = {}, interleaved (throughput)",
                   .row = {"Ratios/storage_sort", kEachN},
-                  .key = "sorted_to_unsorted",
-                  .num_key = "sorted_per_s",
-                  .den_key = "unsorted_per_s",
+                  .counters = {"sorted_to_unsorted", "sorted_per_s", "unsorted_per_s"},
                   .target = "— (engine/storage_order.hpp)",
                   .each_n = {kN5, kN6}},
     CounterTarget{.quantity = "Dense flow: the pair sweep by offset against one place at a time, "
                               "N = 10<sup>5</sup>, interleaved (throughput)",
                   .row = {"Ratios/sweep_by_offset", kN5},
-                  .key = "by_offset_to_by_place",
-                  .num_key = "by_offset_per_s",
-                  .den_key = "by_place_per_s",
+                  .counters = {"by_offset_to_by_place", "by_offset_per_s", "by_place_per_s"},
                   .target = "— (the same run; engine/scheduler.cpp)"},
     RatioTarget{.quantity = "Dense (τ* = 1, 10× the density) against dilute, N = 10<sup>5</sup> "
                             "(cost)",

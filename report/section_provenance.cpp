@@ -6,6 +6,16 @@ namespace bedload::report {
 
 namespace {
 
+// How the report is made, and how to re-run a run from its file.
+constexpr const char* kHowMade =
+    "Every number and figure in this report is computed from the run files below when the "
+    "report is "
+    "written; nothing is typed in. Each run's effective scene (after <code>--set</code>, with "
+    "every "
+    "<code>auto</code> value resolved, and its seed) is linked; <code>bedload run RUN.h5 -o "
+    "NEW.h5</code> "
+    "re-runs it.";
+
 std::string scene_link(const RunData& r) {
     return fmt::format("<a href=\"scenes/{}.yaml\">{}</a>", r.role,
                        esc(r.scene_name.empty() ? r.role : r.scene_name));
@@ -78,14 +88,7 @@ void machine_table(const ReportContext& c, Page& page) {
 
 void provenance_section(const ReportContext& c, Page& page) {
     page.section("provenance", "Provenance");
-    page.para(
-        "Every number and figure in this report is computed from the run files below when the "
-        "report is "
-        "written; nothing is typed in. Each run's effective scene (after <code>--set</code>, with "
-        "every "
-        "<code>auto</code> value resolved, and its seed) is linked; <code>bedload run RUN.h5 -o "
-        "NEW.h5</code> "
-        "re-runs it.");
+    page.para(kHowMade);
     runs_table(c, page);
     machine_table(c, page);
 }
