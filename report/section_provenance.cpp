@@ -48,7 +48,7 @@ void runs_table(const ReportContext& c, Page& page) {
                {false, false, false, false, true, false, true, true, true, true, true}, cls);
 }
 
-// Where and how the report was made, and which optional inputs it was given.
+// Where and how the report is made, and which optional inputs it reads.
 void machine_table(const ReportContext& c, Page& page) {
     const Machine& m = c.machine;
     const ReportOptions& o = c.opts;
