@@ -7,6 +7,31 @@
 
 namespace bedload::report {
 
+namespace {
+
+// The group's transport rate against Meyer-Peter & Müller: a consistency check, since N is
+// set from that rate.
+std::vector<std::string> transport_row(const RunData& group) {
+    const double q = group.stat("transport_rate_m2_s"), qb = group.run("mpm_rate_m2_s");
+    const Estimate qe = block_mean(group.block_transport);
+    const double upre = RunData::get(group.prerun_attr, "mean_u_m_s");
+    return {"transport rate <i>q</i> (group) <b>— a consistency check</b>",
+            fmt::format("Meyer-Peter &amp; Müller (1948): <i>q</i><sub>B</sub> = "
+                        "8(τ<sub>*</sub> − 0.047)<sup>3/2</sup>"
+                        "√((s−1)gd³), τ<sub>*</sub> = {:g}",
+                        group.run("tau_star")),
+            plus_minus(q, qe.se) + " m²/s",
+            num(qb, 5) + " m²/s",
+            fixed(q / qb, 4),
+            fmt::format("N is set from MPM and the pre-run velocity, so q/q<sub>B</sub> = "
+                        "ū<sub>group</sub>/ū<sub>pre</sub> = {:.4f}/{:.4f} = {:.4f}: the "
+                        "ratio only shows "
+                        "how collisions change the mean velocity.",
+                        group.stat("mean_u_m_s"), upre, group.stat("mean_u_m_s") / upre)};
+}
+
+}  // namespace
+
 void comparisons_section(const ReportContext& c, Page& page) {
     const RunData* usable_single = c.usable_single;
     const RunData* usable_group = c.usable_group;
@@ -17,25 +42,7 @@ void comparisons_section(const ReportContext& c, Page& page) {
         const Scene& sc = *ref->scene;
         const double s = sc.sediment.specific_gravity, d = sc.sediment.diameter;
         const double usc = critical_u_star(0.05, s, d);
-        if (usable_group) {
-            const double q = usable_group->stat("transport_rate_m2_s"),
-                         qb = usable_group->run("mpm_rate_m2_s");
-            const Estimate qe = block_mean(usable_group->block_transport);
-            const double upre = RunData::get(usable_group->prerun_attr, "mean_u_m_s");
-            rows.push_back(
-                {"transport rate <i>q</i> (group) <b>— a consistency check</b>",
-                 fmt::format("Meyer-Peter &amp; Müller (1948): <i>q</i><sub>B</sub> = "
-                             "8(τ<sub>*</sub> − 0.047)<sup>3/2</sup>"
-                             "√((s−1)gd³), τ<sub>*</sub> = {:g}",
-                             usable_group->run("tau_star")),
-                 plus_minus(q, qe.se) + " m²/s", num(qb, 5) + " m²/s", fixed(q / qb, 4),
-                 fmt::format("N is set from MPM and the pre-run velocity, so q/q<sub>B</sub> = "
-                             "ū<sub>group</sub>/ū<sub>pre</sub> = {:.4f}/{:.4f} = {:.4f}: the "
-                             "ratio only shows "
-                             "how collisions change the mean velocity.",
-                             usable_group->stat("mean_u_m_s"), upre,
-                             usable_group->stat("mean_u_m_s") / upre)});
-        }
+        if (usable_group) rows.push_back(transport_row(*usable_group));
         auto flvb_row = [&](const RunData& r, double ustar, const std::string& which) {
             const double up = fernandez_luque_van_beek(ustar, usc);
             const double u = r.stat("mean_u_m_s");
