@@ -48,6 +48,7 @@ if(NOT BEDLOAD_GIT_VERSION)
 endif()
 
 add_subdirectory(core)
+add_subdirectory(runfile)
 add_subdirectory(engine)
 add_subdirectory(app)
 if(EXISTS ${CMAKE_SOURCE_DIR}/render/CMakeLists.txt)

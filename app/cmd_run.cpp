@@ -8,6 +8,7 @@
 #include "app/commands.hpp"
 #include "engine/run_file.hpp"
 #include "engine/simulation.hpp"
+#include "runfile/reader.hpp"
 
 #ifdef _OPENMP
 #include <omp.h>

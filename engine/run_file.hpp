@@ -1,5 +1,6 @@
-// The HDF5 run file (spec 4; layout in docs/run-file.md). Written as RUN.h5.part,
-// flushed after every block, renamed to RUN.h5 only when the run completes.
+// The writer of the HDF5 run file (layout: runfile/schema.hpp, docs/run-file.md). Written
+// as RUN.h5.part, flushed after every block, renamed to RUN.h5 only when the run completes.
+// The reader is runfile/reader.hpp, which the stages after the engine link alone.
 #pragma once
 #include <H5Cpp.h>
 
@@ -11,9 +12,10 @@
 #include <string>
 #include <vector>
 
-#include "engine/events.hpp"
 #include "core/scene.hpp"
+#include "engine/events.hpp"
 #include "engine/state.hpp"
+#include "runfile/schema.hpp"
 
 namespace bedload {
 
@@ -25,8 +27,6 @@ struct Derived;
 struct Prerun;
 struct RunOutcome;
 class Statistics;
-
-inline constexpr const char* kRunSchema = "bedload-run/1";
 
 class RunFileWriter {
   public:
@@ -60,51 +60,6 @@ class RunFileWriter {
     std::string failure_;
     const std::atomic<bool>* interrupt_ = nullptr;
     bool finished_ = false;
-};
-
-struct Trajectories {
-    std::vector<double> t;           // [F]
-    std::vector<int> particles;      // [M] ids
-    std::vector<double> x, y, u, v;  // [F * M], row-major by frame
-    std::size_t frames() const { return t.size(); }
-    std::size_t count() const { return particles.size(); }
-};
-
-struct EventLog {
-    std::vector<double> t, x, y;
-    std::vector<std::uint8_t> kind;
-    std::vector<std::int32_t> i, j;
-    std::size_t size() const { return t.size(); }
-};
-
-// Reads run files, complete or not; throws InputError with a one-line reason.
-class RunFileReader {
-  public:
-    explicit RunFileReader(const std::string& path);
-
-    const std::string& path() const { return path_; }
-    H5::H5File& file() { return file_; }
-    std::string scene_yaml();
-    bool complete();
-    std::string status();
-
-    bool has(const std::string& object_path);
-    std::vector<double> doubles(const std::string& dataset_path);
-    std::vector<std::int64_t> integers(const std::string& dataset_path);
-    std::vector<std::size_t> shape(const std::string& dataset_path);
-    double attr_double(const std::string& object_path, const std::string& name);
-    std::int64_t attr_int(const std::string& object_path, const std::string& name);
-    std::string attr_string(const std::string& object_path, const std::string& name);
-    bool has_attr(const std::string& object_path, const std::string& name);
-    std::vector<std::string> attr_names(const std::string& object_path);
-
-    // Frames with t in [t0, t1].
-    Trajectories trajectories(double t0 = -1e300, double t1 = 1e300);
-    EventLog events();
-
-  private:
-    std::string path_;
-    H5::H5File file_;
 };
 
 }  // namespace bedload

@@ -1,10 +1,11 @@
-# The off-screen renderer (issue 4): OSMesa (llvmpipe) draws, libpng writes, FreeType letters.
+# The off-screen renderer: OSMesa (llvmpipe) draws, libpng writes, FreeType letters. It reads
+# run files through bedload_runfile and never links the simulation (tests/stage_links/).
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_package(PNG REQUIRED)
 find_package(Freetype REQUIRED)
 file(GLOB BEDLOAD_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(bedload_render STATIC ${BEDLOAD_RENDER_SOURCES})
-target_link_libraries(bedload_render PUBLIC bedload_engine PRIVATE PkgConfig::OSMESA PNG::PNG
+target_link_libraries(bedload_render PUBLIC bedload_core bedload_runfile PRIVATE PkgConfig::OSMESA PNG::PNG
                                                               Freetype::Freetype)
 # The top level adds app/ before render/, so app's `if(TARGET bedload_render)` cannot see us yet;
 # attach the stage to the app from here.

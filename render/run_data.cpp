@@ -7,6 +7,8 @@
 
 namespace bedload::render {
 
+namespace tr = run_schema::trajectories;
+
 RunData::RunData(const std::string& path, const std::vector<std::string>& overrides) : path_(path) {
     try {
         load(overrides);
@@ -20,26 +22,25 @@ void RunData::load(const std::vector<std::string>& overrides) {
     reader_ = std::make_unique<RunFileReader>(path);
     RunFileReader& r = *reader_;
     scene_ = load_scene_text(r.scene_yaml(), path + ":/scene", overrides);
-    if (!r.has("/trajectories/t") || !r.has("/trajectories/x"))
+    if (!r.has(tr::t) || !r.has(tr::x))
         throw InputError(
             fmt::format("{}: the run file stores no trajectories (output.trajectories)", path));
-    t_ = r.doubles("/trajectories/t");
-    for (auto id : r.integers("/trajectories/particles")) ids_.push_back(int(id));
+    t_ = r.doubles(tr::t);
+    for (auto id : r.integers(tr::particles)) ids_.push_back(int(id));
     if (t_.empty() || ids_.empty())
         throw InputError(fmt::format("{}: the run file stores no frames", path));
-    const auto shape = r.shape("/trajectories/x");
+    const auto shape = r.shape(tr::x);
     if (shape.size() != 2 || shape[0] < t_.size() || shape[1] != ids_.size())
         throw InputError(fmt::format("{}: /trajectories/x has an unexpected shape", path));
     stride_ = t_.size() > 1 ? (t_.back() - t_.front()) / double(t_.size() - 1) : 0.0;
-    n_ = r.has_attr("/run", "N") ? std::size_t(r.attr_int("/run", "N")) : ids_.size();
-    const double L =
-        r.has_attr("/trajectories/x", "L_m") ? r.attr_double("/trajectories/x", "L_m") : NAN;
+    n_ = r.has(run_schema::run::N) ? std::size_t(r.integer(run_schema::run::N)) : ids_.size();
+    const double L = r.has(tr::x_length) ? r.number(tr::x_length) : NAN;
     periodic_ = scene_.effects.periodic_x && std::isfinite(L) && L > 0;
     length_ = periodic_ ? L : 0.0;
 
     const EventLog log = r.events();
     for (std::size_t k = 0; k < log.size(); ++k)
-        if (log.kind[k] == std::uint8_t(EventKind::particle_collision))
+        if (log.kind[k] == run_schema::events::kParticleCollision)
             collisions_.push_back({log.t[k], log.x[k], log.y[k], log.i[k], log.j[k]});
     std::stable_sort(collisions_.begin(), collisions_.end(),
                      [](const Collision& a, const Collision& b) { return a.t < b.t; });
@@ -63,27 +64,13 @@ bool RunData::covers(double t) const {
 
 void RunData::read_columns(std::size_t first, std::size_t count,
                            const std::vector<std::vector<double>*>& into,
-                           const std::vector<const char*>& names) {
+                           const std::vector<run_schema::Dataset>& columns) {
     try {
-        read_hyperslabs(first, count, into, names);
+        for (std::size_t c = 0; c < columns.size(); ++c)
+            reader_->frames(columns[c], first, count, ids_.size(), *into[c]);
     } catch (const H5::Exception& e) {
         throw InputError(
             fmt::format("{}: cannot read the trajectories ({})", path_, e.getDetailMsg()));
-    }
-}
-
-void RunData::read_hyperslabs(std::size_t first, std::size_t count,
-                              const std::vector<std::vector<double>*>& into,
-                              const std::vector<const char*>& names) {
-    const hsize_t m = ids_.size();
-    for (std::size_t c = 0; c < names.size(); ++c) {
-        H5::DataSet ds = reader_->file().openDataSet(std::string("/trajectories/") + names[c]);
-        H5::DataSpace fs = ds.getSpace();
-        hsize_t start[2] = {first, 0}, size[2] = {count, m};
-        fs.selectHyperslab(H5S_SELECT_SET, size, start);
-        H5::DataSpace ms(2, size);
-        into[c]->resize(count * m);
-        if (count) ds.read(into[c]->data(), H5::PredType::NATIVE_DOUBLE, ms, fs);
     }
 }
 
@@ -94,7 +81,7 @@ FrameBlock RunData::read(std::size_t first, std::size_t count) {
     b.first = first;
     b.frames = count;
     b.m = ids_.size();
-    read_columns(first, count, {&b.x, &b.y, &b.u, &b.v}, {"x", "y", "u", "v"});
+    read_columns(first, count, {&b.x, &b.y, &b.u, &b.v}, {tr::x, tr::y, tr::u, tr::v});
     return b;
 }
 
@@ -107,7 +94,7 @@ RunData::Extent RunData::scan(std::size_t first, std::size_t count) {
     std::vector<double> y, u, v;
     for (std::size_t f = first; f < first + count; f += block) {
         const std::size_t n = std::min(block, first + count - f);
-        read_columns(f, n, {&y, &u, &v}, {"y", "u", "v"});
+        read_columns(f, n, {&y, &u, &v}, {tr::y, tr::u, tr::v});
         for (std::size_t k = 0; k < u.size(); ++k) {
             if (!std::isfinite(y[k])) continue;
             const double s = std::hypot(u[k], v[k]);

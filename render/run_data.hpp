@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "engine/run_file.hpp"
 #include "core/scene.hpp"
+#include "runfile/reader.hpp"
 
 namespace bedload::render {
 
@@ -74,12 +74,9 @@ class RunData {
     double stride_ = 0;
     std::vector<Collision> collisions_;
     void load(const std::vector<std::string>& overrides);
-    void read_hyperslabs(std::size_t first, std::size_t count,
-                         const std::vector<std::vector<double>*>& into,
-                         const std::vector<const char*>& names);
     void read_columns(std::size_t first, std::size_t count,
                       const std::vector<std::vector<double>*>& into,
-                      const std::vector<const char*>& names);
+                      const std::vector<run_schema::Dataset>& columns);
 };
 
 }  // namespace bedload::render

@@ -1,17 +1,19 @@
 #include "report/checks.hpp"
 
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <spawn.h>
+#include <sys/wait.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cstring>
+#include <fstream>
 #include <functional>
 
-#include "engine/run_file.hpp"
-#include "engine/simulation.hpp"
+#include "runfile/reader.hpp"
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
+extern char** environ;
 
 namespace bedload::report {
 
@@ -97,28 +99,14 @@ std::vector<CheckRow> run_checks(const RunData& r) {
 
 namespace {
 
-// Every dataset path of a file (recursively), and every numeric attribute of the groups
-// that must not change between two runs of the same scene and seed.
-void list_datasets(H5::Group grp, const std::string& prefix, std::vector<std::string>& out) {
-    for (hsize_t i = 0; i < grp.getNumObjs(); ++i) {
-        const std::string name = grp.getObjnameByIdx(i);
-        const std::string path = prefix + "/" + name;
-        const H5G_obj_t type = grp.getObjTypeByIdx(i);
-        if (type == H5G_GROUP)
-            list_datasets(grp.openGroup(name), path, out);
-        else if (type == H5G_DATASET)
-            out.push_back(path);
-    }
-}
-
+// Every dataset of the first file, and every numeric attribute of the groups that must not
+// change between two runs of the same scene and seed, compared with the second file.
 std::string compare_files(const std::string& a_path, const std::string& b_path,
                           std::size_t& compared) {
     RunFileReader a(a_path), b(b_path);
-    std::vector<std::string> sets;
-    list_datasets(a.file().openGroup("/"), "", sets);
     compared = 0;
-    for (const auto& p : sets) {
-        if (p == "/scene") {
+    for (const auto& p : a.dataset_paths()) {
+        if (p == run_schema::kScene.path) {
             if (a.scene_yaml() != b.scene_yaml()) return "the effective scene differs";
             ++compared;
             continue;
@@ -135,8 +123,9 @@ std::string compare_files(const std::string& a_path, const std::string& b_path,
         }
         ++compared;
     }
-    for (const char* grp : {"/run", "/stats", "/counts", "/checks", "/prerun"}) {
-        if (!a.has(grp)) continue;
+    for (const run_schema::Group& group : run_schema::kReproducibleGroups) {
+        const std::string grp = group.path;
+        if (!a.has(group)) continue;
         for (const auto& name : a.attr_names(grp)) {
             double va = 0, vb = 0;
             try {
@@ -158,9 +147,62 @@ std::string compare_files(const std::string& a_path, const std::string& b_path,
     return {};
 }
 
+// The last non-empty line of a text file, without the binary's "bedload: " prefix.
+std::string last_line(const fs::path& path) {
+    std::ifstream in(path);
+    std::string line, last;
+    while (std::getline(in, line))
+        if (!line.empty()) last = line;
+    const std::string prefix = "bedload: ";
+    return last.starts_with(prefix) ? last.substr(prefix.size()) : last;
+}
+
+// Runs `bedload run INPUT -o OUTPUT --threads 1` as a user would: standard output
+// discarded, standard error kept in `err`. Returns why it failed (empty when it did not).
+std::string run_bedload(const std::string& bedload, const std::string& input,
+                        const std::string& output, const fs::path& err) {
+    std::vector<std::string> args = {"bedload", "run", input, "-o", output, "--threads", "1"};
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t files;
+    posix_spawn_file_actions_init(&files);
+    posix_spawn_file_actions_addopen(&files, 0, "/dev/null", O_RDONLY, 0);
+    posix_spawn_file_actions_addopen(&files, 1, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&files, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    pid_t pid = 0;
+    const int spawned = posix_spawn(&pid, bedload.c_str(), &files, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&files);
+    if (spawned != 0) return fmt::format("cannot start {}: {}", bedload, std::strerror(spawned));
+    int status = 0;
+    while (waitpid(pid, &status, 0) < 0)
+        if (errno != EINTR) return fmt::format("cannot wait for {}", bedload);
+    if (WIFSIGNALED(status)) return fmt::format("killed by signal {}", WTERMSIG(status));
+    if (WEXITSTATUS(status) == 0) return {};
+    const std::string why = last_line(err);
+    return why.empty() ? fmt::format("exit status {}", WEXITSTATUS(status)) : why;
+}
+
+// The run file under a name `bedload run` reads as a run file (RUN.h5): itself, or a link.
+std::string as_run_file_name(const RunData& r, const fs::path& work_dir) {
+    if (r.path.ends_with(".h5") || r.path.ends_with(".h5.part")) return r.path;
+    const fs::path link = work_dir / (r.role + "-source.h5");
+    std::error_code ec;
+    fs::remove(link, ec);
+    fs::create_symlink(fs::absolute(r.path), link);
+    return link.string();
+}
+
 }  // namespace
 
-DeterminismResult determinism_check(const RunData& r, const fs::path& work_dir, double limit_s) {
+std::string running_binary() {
+    std::error_code ec;
+    const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+    return ec ? std::string("/proc/self/exe") : self.string();
+}
+
+DeterminismResult determinism_check(const RunData& r, const fs::path& work_dir, double limit_s,
+                                    const std::string& bedload) {
     DeterminismResult res;
     const std::string check = "determinism: re-run of the stored scene, 1 thread, bit for bit";
     auto skip = [&](const std::string& why) {
@@ -179,33 +221,28 @@ DeterminismResult determinism_check(const RunData& r, const fs::path& work_dir, 
     if (!(wall <= limit_s))
         return skip(fmt::format("the run took {:.3g} s (limit {:g} s)", wall, limit_s));
     fs::create_directories(work_dir);
-    const fs::path out = work_dir / (r.role + "-rerun.h5");
+    const fs::path out = work_dir / (r.role + "-rerun.h5"),
+                   err = work_dir / (r.role + "-rerun.err");
     std::error_code ec;
     fs::remove(out, ec);
     const auto t0 = std::chrono::steady_clock::now();
-#ifdef _OPENMP
-    const int threads = omp_get_max_threads();
-    omp_set_num_threads(1);
-#endif
     std::string diff;
     std::size_t compared = 0;
     try {
-        {
-            RunFileWriter writer(out.string());
-            simulate(*r.scene, &writer);
-        }
-        diff = compare_files(r.path, out.string(), compared);
+        const std::string input = as_run_file_name(r, work_dir);
+        diff = run_bedload(bedload.empty() ? running_binary() : bedload, input, out.string(), err);
+        if (input != r.path) fs::remove(input, ec);
+        if (!diff.empty())
+            diff = "the re-run failed: " + diff;
+        else
+            diff = compare_files(r.path, out.string(), compared);
     } catch (const H5::Exception& e) {
         diff = cat("the re-run failed: ", e.getDetailMsg());
     } catch (const std::exception& e) {
         diff = std::string("the re-run failed: ") + e.what();
     }
-#ifdef _OPENMP
-    omp_set_num_threads(threads);
-#endif
     res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    fs::remove(out, ec);
-    fs::remove(out.string() + ".part", ec);
+    for (const fs::path& p : {out, fs::path(out.string() + ".part"), err}) fs::remove(p, ec);
     if (diff.empty())
         res.row = row(r, check, fmt::format("identical ({} datasets and attributes)", compared),
                       "identical", true, fmt::format("re-run took {:.2g} s", res.wall_s));

@@ -1,6 +1,7 @@
 // The checks table: what each run file says about itself (conservation, overlap, NaN,
 // convergence, ...), a determinism check that re-runs the stored scene, and the hard cases.
 #pragma once
+#include <string>
 #include <vector>
 
 #include "report/inputs.hpp"
@@ -21,14 +22,18 @@ inline constexpr double kTransportConsistency = 0.01;  // relative
 
 std::vector<CheckRow> run_checks(const RunData& r);
 
-// Re-runs the run's effective scene on one thread and compares every dataset bit for bit.
-// Skipped (and said so) when the run is unusable, was written by another code version, or
-// took longer than `limit_s`.
+// Re-runs the run's effective scene as a user would, `bedload run RUN.h5 -o NEW.h5
+// --threads 1` in a child process (the `bedload` binary given, else the running one), and
+// compares every dataset and attribute bit for bit. Skipped (and said so) when the run is
+// unusable, was written by another code version, or took longer than `limit_s`.
 struct DeterminismResult {
     CheckRow row;
     bool skipped = false;
     double wall_s = 0;
 };
-DeterminismResult determinism_check(const RunData& r, const fs::path& work_dir, double limit_s);
+DeterminismResult determinism_check(const RunData& r, const fs::path& work_dir, double limit_s,
+                                    const std::string& bedload = "");
+// The path of the running binary (/proc/self/exe resolved).
+std::string running_binary();
 
 }  // namespace bedload::report

@@ -4,8 +4,8 @@
 
 #include <filesystem>
 
-#include "engine/run_file.hpp"
 #include "report/util.hpp"
+#include "runfile/reader.hpp"
 
 namespace bedload::report {
 
@@ -28,30 +28,32 @@ std::string RunData::problem() const {
 
 namespace {
 
+namespace rs = run_schema;
+
 // Every attribute of a group, numbers and strings apart.
-void read_attrs(RunFileReader& r, const std::string& group, std::map<std::string, double>* nums,
+void read_attrs(RunFileReader& r, const rs::Group& group, std::map<std::string, double>* nums,
                 std::map<std::string, std::string>* strs) {
-    if (group != "/" && !r.has(group)) return;
+    if (!r.has(group)) return;
     for (const auto& name : r.attr_names(group)) {
         try {
-            const double v = r.attr_double(group, name);
+            const double v = r.attr_double(group.path, name);
             if (nums) (*nums)[name] = v;
             continue;
         } catch (...) {  // a string attribute: H5::Exception is no std::exception
         }
         try {
-            const std::string v = r.attr_string(group, name);
+            const std::string v = r.attr_string(group.path, name);
             if (strs) (*strs)[name] = v;
         } catch (...) {
         }
     }
 }
 
-std::vector<double> optional_doubles(RunFileReader& r, const std::string& p) {
+std::vector<double> optional_doubles(RunFileReader& r, const rs::Dataset& p) {
     return r.has(p) ? r.doubles(p) : std::vector<double>{};
 }
 
-std::vector<std::vector<double>> rows(RunFileReader& r, const std::string& p) {
+std::vector<std::vector<double>> rows(RunFileReader& r, const rs::Dataset& p) {
     std::vector<std::vector<double>> out;
     if (!r.has(p)) return out;
     const auto shape = r.shape(p);
@@ -63,26 +65,88 @@ std::vector<std::vector<double>> rows(RunFileReader& r, const std::string& p) {
     return out;
 }
 
-Profile read_profile(RunFileReader& r, const std::string& g, const std::string& path) {
+// The profile `d` of the group `g`, with the blocks' profiles `blocks` when given.
+Profile read_profile(RunFileReader& r, const rs::Group& g, const rs::Profile& d,
+                     const rs::Dataset* block_pdf, const rs::Dataset* block_u) {
+    const std::string& path = r.path();
     Profile p;
-    p.y = r.doubles(g + "/y_over_d");
-    p.pdf = optional_doubles(r, g + "/existence_pdf");
-    p.pdf_se = optional_doubles(r, g + "/existence_pdf_stderr");
-    p.u = optional_doubles(r, g + "/u_over_ustar");
-    p.u_se = optional_doubles(r, g + "/u_over_ustar_stderr");
+    p.y = r.doubles(d.y_over_d);
+    p.pdf = optional_doubles(r, d.existence_pdf);
+    p.pdf_se = optional_doubles(r, d.existence_pdf_stderr);
+    p.u = optional_doubles(r, d.u_over_ustar);
+    p.u_se = optional_doubles(r, d.u_over_ustar_stderr);
     const std::size_t b = p.y.size();
     for (auto* v : {&p.pdf, &p.pdf_se, &p.u, &p.u_se}) {
         if (v->empty()) v->assign(b, kNaN);
         if (v->size() != b)
-            throw InputError(fmt::format("{}: {} has profiles of different lengths", path, g));
+            throw InputError(fmt::format("{}: {} has profiles of different lengths", path, g.path));
     }
-    p.block_pdf = rows(r, g + "/blocks/existence_pdf");
-    p.block_u = rows(r, g + "/blocks/u_over_ustar");
+    if (block_pdf) p.block_pdf = rows(r, *block_pdf);
+    if (block_u) p.block_u = rows(r, *block_u);
     for (const auto* blocks : {&p.block_pdf, &p.block_u})
         for (const auto& row : *blocks)
             if (row.size() != b)
-                throw InputError(fmt::format("{}: {}/blocks do not match the bins", path, g));
+                throw InputError(fmt::format("{}: {}/blocks do not match the bins", path, g.path));
     return p;
+}
+
+// The root's attributes: what the run is and how it ended.
+void read_root(RunFileReader& r, RunData& d) {
+    namespace root = rs::root;
+    std::map<std::string, std::string> text;
+    read_attrs(r, rs::kRoot, &d.root_num, &text);
+    const auto get = [&](const rs::Attribute& a, const char* otherwise) {
+        return text.count(a.name) ? text[a.name] : std::string(otherwise);
+    };
+    d.schema = get(root::schema, "");
+    d.code_version = get(root::code_version, "unknown");
+    d.status = r.status();
+    d.complete = r.complete() && d.status == "complete";
+    d.failure = get(root::failure, "");
+    d.mode = get(root::mode, "unknown");
+    d.scene_name = get(root::scene_name, "");
+    d.converged = RunData::get(d.root_num, root::converged.name) == 1.0;
+}
+
+// The cumulative statistics, the hops and the blocks' values.
+void read_stats(RunFileReader& r, RunData& d) {
+    namespace st = rs::stats;
+    namespace sb = rs::stats_blocks;
+    namespace sh = rs::stats_hops;
+    if (!r.has(st::profile.y_over_d) || !r.has(st::profile.existence_pdf)) return;
+    d.stats = read_profile(r, rs::kStats, st::profile, &sb::existence_pdf, &sb::u_over_ustar);
+    d.has_stats = !d.stats.y.empty();
+    d.collision_rate = optional_doubles(r, st::collision_rate);
+    d.momentum_flux = optional_doubles(r, st::momentum_flux_up);
+    d.hop_height = optional_doubles(r, sh::height_over_d);
+    d.hop_length = optional_doubles(r, sh::length_over_d);
+    d.hop_duration = optional_doubles(r, sh::duration);
+    d.hops_per_sequence = optional_doubles(r, sh::hops_per_sequence);
+    d.block_mean_u = optional_doubles(r, sb::mean_u);
+    d.block_transport = optional_doubles(r, sb::transport_rate);
+    d.block_collisions = optional_doubles(r, sb::collisions_per_second);
+}
+
+void read_run(RunFileReader& r, RunData& d) {
+    read_root(r, d);
+    read_attrs(r, rs::kRun, &d.run_num, &d.run_str);
+    read_attrs(r, rs::kCounts, &d.counts, nullptr);
+    read_attrs(r, rs::kChecks, &d.checks, nullptr);
+    read_attrs(r, rs::kTiming, &d.timing, nullptr);
+    read_attrs(r, rs::kStats, &d.stats_attr, nullptr);
+    if (r.has(rs::kScene)) {
+        d.scene_yaml = r.scene_yaml();
+        try {
+            d.scene = load_scene_text(d.scene_yaml, d.path + ":" + rs::kScene.path);
+        } catch (const std::exception& e) {
+            d.scene_error = e.what();
+        }
+    }
+    read_stats(r, d);
+    if (r.has(rs::prerun::profile.y_over_d)) {
+        d.prerun = read_profile(r, rs::kPrerun, rs::prerun::profile, nullptr, nullptr);
+        read_attrs(r, rs::kPrerun, &d.prerun_attr, nullptr);
+    }
 }
 
 }  // namespace
@@ -93,46 +157,7 @@ RunData load_run(const std::string& path, const std::string& role) {
     d.role = role;
     RunFileReader r(path);  // throws InputError: no such file / not HDF5 / not a run file
     try {
-        std::map<std::string, std::string> root_str;
-        read_attrs(r, "/", &d.root_num, &root_str);
-        d.schema = root_str["schema"];
-        d.code_version = root_str.count("code_version") ? root_str["code_version"] : "unknown";
-        d.status = r.status();
-        d.complete = r.complete() && d.status == "complete";
-        d.failure = root_str.count("failure") ? root_str["failure"] : "";
-        d.mode = root_str.count("mode") ? root_str["mode"] : "unknown";
-        d.scene_name = root_str.count("scene_name") ? root_str["scene_name"] : "";
-        d.converged = RunData::get(d.root_num, "converged") == 1.0;
-        read_attrs(r, "/run", &d.run_num, &d.run_str);
-        read_attrs(r, "/counts", &d.counts, nullptr);
-        read_attrs(r, "/checks", &d.checks, nullptr);
-        read_attrs(r, "/timing", &d.timing, nullptr);
-        read_attrs(r, "/stats", &d.stats_attr, nullptr);
-        if (r.has("/scene")) {
-            d.scene_yaml = r.scene_yaml();
-            try {
-                d.scene = load_scene_text(d.scene_yaml, path + ":/scene");
-            } catch (const std::exception& e) {
-                d.scene_error = e.what();
-            }
-        }
-        if (r.has("/stats/y_over_d") && r.has("/stats/existence_pdf")) {
-            d.stats = read_profile(r, "/stats", path);
-            d.has_stats = !d.stats.y.empty();
-            d.collision_rate = optional_doubles(r, "/stats/collision_rate");
-            d.momentum_flux = optional_doubles(r, "/stats/momentum_flux_up");
-            d.hop_height = optional_doubles(r, "/stats/hops/height_over_d");
-            d.hop_length = optional_doubles(r, "/stats/hops/length_over_d");
-            d.hop_duration = optional_doubles(r, "/stats/hops/duration_s");
-            d.hops_per_sequence = optional_doubles(r, "/stats/hops/hops_per_sequence");
-            d.block_mean_u = optional_doubles(r, "/stats/blocks/mean_u");
-            d.block_transport = optional_doubles(r, "/stats/blocks/transport_rate");
-            d.block_collisions = optional_doubles(r, "/stats/blocks/collisions_per_second");
-        }
-        if (r.has("/prerun/y_over_d")) {
-            d.prerun = read_profile(r, "/prerun", path);
-            read_attrs(r, "/prerun", &d.prerun_attr, nullptr);
-        }
+        read_run(r, d);
     } catch (const InputError&) {
         throw;
     } catch (const H5::Exception& e) {

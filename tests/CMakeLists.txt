@@ -45,3 +45,6 @@ add_test(NAME GeneratedCode.EveryOmpSimdLoopIsVectorised
                  ${CMAKE_SOURCE_DIR} ${BEDLOAD_ARCH})
 set_tests_properties(GeneratedCode.EveryOmpSimdLoopIsVectorised PROPERTIES
   SKIP_RETURN_CODE 77 TIMEOUT 600)
+
+# Render and report never link the simulation library (tests/stage_links/).
+include(${CMAKE_CURRENT_SOURCE_DIR}/stage_links/stage_links.cmake)

@@ -9,8 +9,8 @@
 #include <regex>
 
 #include "core/physics.hpp"
-#include "engine/run_file.hpp"
 #include "core/scene.hpp"
+#include "runfile/reader.hpp"
 #include "test_util.hpp"
 
 using namespace bedload;

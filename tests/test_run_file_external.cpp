@@ -7,8 +7,8 @@
 #include <nlohmann/json.hpp>
 #include <regex>
 
-#include "engine/run_file.hpp"
 #include "core/scene.hpp"
+#include "runfile/reader.hpp"
 #include "test_util.hpp"
 
 using namespace bedload;

@@ -9,6 +9,7 @@
 #include "core/physics.hpp"
 #include "engine/run_file.hpp"
 #include "engine/statistics.hpp"
+#include "runfile/reader.hpp"
 #include "test_util.hpp"
 
 using namespace bedload;

@@ -15,6 +15,7 @@
 #include "engine/run_file.hpp"
 #include "engine/simulation.hpp"
 #include "engine/storage_order.hpp"
+#include "runfile/reader.hpp"
 #include "test_util.hpp"
 
 using namespace bedload;

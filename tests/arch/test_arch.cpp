@@ -26,9 +26,9 @@
 #include <string>
 #include <vector>
 
-#include "engine/rng.hpp"
-#include "engine/run_file.hpp"
 #include "core/scene.hpp"
+#include "engine/rng.hpp"
+#include "runfile/reader.hpp"
 #include "tests/test_util.hpp"
 
 namespace fs = std::filesystem;

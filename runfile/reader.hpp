@@ -1,0 +1,82 @@
+// The one reader of run files (layout: runfile/schema.hpp, docs/run-file.md), used by
+// `inspect`, `run RUN.h5`, the renderer and the report. It reads complete and incomplete
+// files alike; opening throws InputError with a one-line reason, and a read of a missing
+// or malformed object throws H5::Exception, which each stage words for its own user.
+#pragma once
+#include <H5Cpp.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/error.hpp"
+#include "runfile/schema.hpp"
+
+namespace bedload {
+
+struct Trajectories {
+    std::vector<double> t;           // [F]
+    std::vector<int> particles;      // [M] ids
+    std::vector<double> x, y, u, v;  // [F * M], row-major by frame
+    std::size_t frames() const { return t.size(); }
+    std::size_t count() const { return particles.size(); }
+};
+
+struct EventLog {
+    std::vector<double> t, x, y;
+    std::vector<std::uint8_t> kind;
+    std::vector<std::int32_t> i, j;
+    std::size_t size() const { return t.size(); }
+};
+
+class RunFileReader {
+  public:
+    using Group = run_schema::Group;
+    using Dataset = run_schema::Dataset;
+    using Attribute = run_schema::Attribute;
+
+    explicit RunFileReader(const std::string& path);
+
+    const std::string& path() const { return path_; }
+    std::string scene_yaml();
+    bool complete();
+    std::string status();
+
+    // By path: any object of the file.
+    bool has(const std::string& object_path);
+    std::vector<double> doubles(const std::string& dataset_path);
+    std::vector<std::int64_t> integers(const std::string& dataset_path);
+    std::vector<std::size_t> shape(const std::string& dataset_path);
+    double attr_double(const std::string& object_path, const std::string& name);
+    std::int64_t attr_int(const std::string& object_path, const std::string& name);
+    std::string attr_string(const std::string& object_path, const std::string& name);
+    bool has_attr(const std::string& object_path, const std::string& name);
+    std::vector<std::string> attr_names(const std::string& object_path);
+    // Every dataset's path, depth first in the file's link order.
+    std::vector<std::string> dataset_paths();
+
+    // By the schema's names.
+    bool has(const Group& g) { return g.path == std::string("/") || has(std::string(g.path)); }
+    bool has(const Dataset& d) { return has(std::string(d.path)); }
+    bool has(const Attribute& a) { return has_attr(a.object, a.name); }
+    std::vector<double> doubles(const Dataset& d) { return doubles(std::string(d.path)); }
+    std::vector<std::int64_t> integers(const Dataset& d) { return integers(std::string(d.path)); }
+    std::vector<std::size_t> shape(const Dataset& d) { return shape(std::string(d.path)); }
+    double number(const Attribute& a) { return attr_double(a.object, a.name); }
+    std::int64_t integer(const Attribute& a) { return attr_int(a.object, a.name); }
+    std::string text(const Attribute& a) { return attr_string(a.object, a.name); }
+    std::vector<std::string> attr_names(const Group& g) { return attr_names(std::string(g.path)); }
+
+    // Rows [first, first + rows) of a [F, M] trajectory column, as doubles.
+    void frames(const Dataset& column, std::size_t first, std::size_t rows, std::size_t m,
+                std::vector<double>& into);
+    // Frames with t in [t0, t1].
+    Trajectories trajectories(double t0 = -1e300, double t1 = 1e300);
+    EventLog events();
+
+  private:
+    std::string path_;
+    H5::H5File file_;
+};
+
+}  // namespace bedload

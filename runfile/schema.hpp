@@ -1,0 +1,210 @@
+// The run file's layout, schema `bedload-run/1`: every group, dataset and attribute that
+// the writer (engine/run_file.cpp) puts in a run file and the reader (runfile/reader.hpp)
+// looks for, each with its unit. What each one means is in docs/run-file.md.
+//
+// A dataset's unit is what the writer stores in its `units` attribute (none when empty).
+// An attribute's unit is documentation only: the file carries it in the attribute's name
+// (`dt_s`, `mean_u_m_s`), and most attributes are pure numbers or counts.
+#pragma once
+#include <cstdint>
+
+namespace bedload::run_schema {
+
+inline constexpr const char* kSchema = "bedload-run/1";
+
+// The last component of an absolute object path ("/stats/blocks" -> "blocks").
+constexpr const char* leaf_of(const char* path) {
+    const char* leaf = path;
+    for (const char* c = path; *c != '\0'; ++c)
+        if (*c == '/') leaf = c + 1;
+    return leaf;
+}
+
+struct Group {
+    const char* path;
+    constexpr const char* name() const { return leaf_of(path); }
+};
+struct Dataset {
+    const char* path;
+    const char* units = "";
+    constexpr const char* name() const { return leaf_of(path); }
+};
+// An attribute of a group or dataset (`object` is "/" for the file itself).
+struct Attribute {
+    const char* object;
+    const char* name;
+    const char* units = "";
+};
+
+// The variable-length UTF-8 text of the attribute `units` on every dataset with a unit.
+inline constexpr const char* kUnits = "units";
+
+inline constexpr Group kRoot{"/"};
+namespace root {
+inline constexpr Attribute schema{"/", "schema"};
+inline constexpr Attribute code_version{"/", "code_version"};
+inline constexpr Attribute complete{"/", "complete"};  // uint8: 1 once the run finished
+inline constexpr Attribute status{"/", "status"};      // running, complete, interrupted, failed
+inline constexpr Attribute failure{"/", "failure"};
+inline constexpr Attribute converged{"/", "converged"};  // uint8
+inline constexpr Attribute mode{"/", "mode"};            // single or group
+inline constexpr Attribute scene_name{"/", "scene_name"};
+inline constexpr Attribute steps_written{"/", "steps_written", "steps"};
+}  // namespace root
+
+// The effective scene as YAML text (a scalar string dataset).
+inline constexpr Dataset kScene{"/scene"};
+inline constexpr Attribute kSceneFormat{"/scene", "format"};
+
+inline constexpr Group kRun{"/run"};
+namespace run {
+inline constexpr Attribute N{"/run", "N"};
+inline constexpr Attribute L{"/run", "L_m", "m"};  // NaN in single mode
+inline constexpr Attribute dt{"/run", "dt_s", "s"};
+inline constexpr Attribute seed{"/run", "seed"};
+inline constexpr Attribute effects{"/run", "effects"};  // comma-separated names
+inline constexpr Attribute integrator{"/run", "integrator"};
+inline constexpr Attribute collision_timing{"/run", "collision_timing"};
+inline constexpr Attribute tau_star{"/run", "tau_star"};
+inline constexpr Attribute mpm_rate{"/run", "mpm_rate_m2_s", "m^2/s"};
+inline constexpr Attribute settling_speed{"/run", "settling_speed_m_s", "m/s"};
+inline constexpr Attribute relaxation_time{"/run", "relaxation_time_s", "s"};
+inline constexpr Attribute stop_speed{"/run", "stop_speed_m_s", "m/s"};
+inline constexpr Attribute u_star{"/run", "u_star_m_s", "m/s"};
+inline constexpr Attribute diameter{"/run", "diameter_m", "m"};
+inline constexpr Attribute t_end{"/run", "t_end_s", "s"};  // at the end: simulated time
+inline constexpr Attribute steps{"/run", "steps", "steps"};
+}  // namespace run
+
+// Frames [F] of the stored particles [M]; x, y, u, v are [F, M], row-major by frame.
+inline constexpr Group kTrajectories{"/trajectories"};
+namespace trajectories {
+inline constexpr Dataset t{"/trajectories/t", "s"};
+inline constexpr Dataset particles{"/trajectories/particles"};  // int32 ids
+inline constexpr Dataset x{"/trajectories/x", "m"};
+inline constexpr Dataset y{"/trajectories/y", "m"};
+inline constexpr Dataset u{"/trajectories/u", "m/s"};
+inline constexpr Dataset v{"/trajectories/v", "m/s"};
+inline constexpr Attribute x_length{"/trajectories/x", "L_m", "m"};  // NaN unless periodic
+inline constexpr Attribute x_wrapped{"/trajectories/x", "wrapped"};
+inline constexpr Attribute stride_steps{"/trajectories", "stride_steps", "steps"};
+}  // namespace trajectories
+
+// The event log: columns of equal length E.
+inline constexpr Group kEvents{"/events"};
+namespace events {
+inline constexpr Attribute kinds{"/events", "kinds"};  // the codes of `kind`, named
+inline constexpr Dataset t{"/events/t", "s"};
+inline constexpr Dataset kind{"/events/kind"};  // uint8, the codes below
+inline constexpr Dataset i{"/events/i"};        // int32 particle id
+inline constexpr Dataset j{"/events/j"};        // int32 particle id, -1 unless a collision
+inline constexpr Dataset x{"/events/x", "m"};
+inline constexpr Dataset y{"/events/y", "m"};
+// The codes of `kind` (the engine's EventKind, checked where the writer is compiled).
+inline constexpr std::uint8_t kBedImpact = 0, kParticleCollision = 1, kStop = 2, kRelaunch = 3;
+}  // namespace events
+
+// A height profile: bin centres and, per bin, the existence pdf and the mean u/u*, each
+// with its block standard error. /stats and /prerun hold one each.
+struct Profile {
+    Dataset y_over_d, existence_pdf, existence_pdf_stderr, u_over_ustar, u_over_ustar_stderr;
+};
+
+inline constexpr Group kStats{"/stats"};
+namespace stats {
+inline constexpr Profile profile{{"/stats/y_over_d"},
+                                 {"/stats/existence_pdf"},
+                                 {"/stats/existence_pdf_stderr"},
+                                 {"/stats/u_over_ustar"},
+                                 {"/stats/u_over_ustar_stderr"}};
+inline constexpr Dataset u_mean{"/stats/u_mean", "m/s"};
+inline constexpr Dataset collision_rate{"/stats/collision_rate", "1/(s m)"};
+inline constexpr Dataset momentum_flux_up{"/stats/momentum_flux_up", "N/m"};
+
+inline constexpr Attribute mean_u{"/stats", "mean_u_m_s", "m/s"};
+inline constexpr Attribute mean_u_stderr{"/stats", "mean_u_stderr_m_s", "m/s"};
+inline constexpr Attribute mean_u_over_ustar{"/stats", "mean_u_over_ustar"};
+inline constexpr Attribute mean_hop_height{"/stats", "mean_hop_height_over_d"};
+inline constexpr Attribute mean_hop_length{"/stats", "mean_hop_length_over_d"};
+inline constexpr Attribute mean_hop_duration{"/stats", "mean_hop_duration_s", "s"};
+inline constexpr Attribute hops_per_sequence{"/stats", "hops_per_sequence"};
+inline constexpr Attribute hops{"/stats", "hops"};
+inline constexpr Attribute transport_rate{"/stats", "transport_rate_m2_s", "m^2/s"};
+inline constexpr Attribute collisions_per_second{"/stats", "collisions_per_second", "1/s"};
+inline constexpr Attribute overflow_fraction{"/stats", "overflow_fraction"};
+inline constexpr Attribute duration{"/stats", "duration_s", "s"};
+inline constexpr Attribute blocks{"/stats", "blocks"};
+inline constexpr Attribute last_change{"/stats", "last_change"};
+}  // namespace stats
+
+// Each statistics block's profile [K, B] and values [K].
+inline constexpr Group kStatsBlocks{"/stats/blocks"};
+namespace stats_blocks {
+inline constexpr Dataset existence_pdf{"/stats/blocks/existence_pdf"};
+inline constexpr Dataset u_over_ustar{"/stats/blocks/u_over_ustar"};
+inline constexpr Dataset mean_u{"/stats/blocks/mean_u", "m/s"};
+inline constexpr Dataset transport_rate{"/stats/blocks/transport_rate", "m^2/s"};
+inline constexpr Dataset collisions_per_second{"/stats/blocks/collisions_per_second", "1/s"};
+}  // namespace stats_blocks
+
+// Every hop [H], and the hops between a pick-up and a stop [S].
+inline constexpr Group kStatsHops{"/stats/hops"};
+namespace stats_hops {
+inline constexpr Dataset height_over_d{"/stats/hops/height_over_d"};
+inline constexpr Dataset length_over_d{"/stats/hops/length_over_d"};
+inline constexpr Dataset duration{"/stats/hops/duration_s", "s"};
+inline constexpr Dataset hops_per_sequence{"/stats/hops/hops_per_sequence"};
+}  // namespace stats_hops
+
+// The single-particle pre-run a group run samples its start from.
+inline constexpr Group kPrerun{"/prerun"};
+namespace prerun {
+inline constexpr Profile profile{{"/prerun/y_over_d"},
+                                 {"/prerun/existence_pdf"},
+                                 {"/prerun/existence_pdf_stderr"},
+                                 {"/prerun/u_over_ustar"},
+                                 {"/prerun/u_over_ustar_stderr"}};
+inline constexpr Attribute mean_u{"/prerun", "mean_u_m_s", "m/s"};
+inline constexpr Attribute simulated{"/prerun", "simulated_s", "s"};
+inline constexpr Attribute converged{"/prerun", "converged"};  // uint8
+}  // namespace prerun
+
+// Event counts (int64).
+inline constexpr Group kCounts{"/counts"};
+namespace counts {
+inline constexpr Attribute bed_impacts{"/counts", "bed_impacts"};
+inline constexpr Attribute particle_collisions{"/counts", "particle_collisions"};
+inline constexpr Attribute stops{"/counts", "stops"};
+inline constexpr Attribute elastic_fallbacks{"/counts", "elastic_fallbacks"};
+inline constexpr Attribute relaunches{"/counts", "relaunches"};
+inline constexpr Attribute relaunch_waits{"/counts", "relaunch_waits"};
+inline constexpr Attribute pinned{"/counts", "pinned"};
+}  // namespace counts
+
+// What the run measured about its own correctness.
+inline constexpr Group kChecks{"/checks"};
+namespace checks {
+inline constexpr Attribute nan_count{"/checks", "nan_count"};
+inline constexpr Attribute max_overlap{"/checks", "max_overlap_over_d"};
+inline constexpr Attribute max_momentum_error{"/checks", "max_momentum_error"};
+inline constexpr Attribute energy_gains{"/checks", "energy_gains"};
+inline constexpr Attribute max_relative_energy_gain{"/checks", "max_relative_energy_gain"};
+inline constexpr Attribute max_events_in_step{"/checks", "max_events_in_step"};
+}  // namespace checks
+
+// Wall-clock times [s]; the one group that differs between two runs of the same scene.
+inline constexpr Group kTiming{"/timing"};
+namespace timing {
+inline constexpr Attribute wall{"/timing", "wall_s", "s"};
+inline constexpr Attribute prerun{"/timing", "prerun_s", "s"};
+inline constexpr Attribute forces_integration{"/timing", "forces_integration_s", "s"};
+inline constexpr Attribute bed_contacts{"/timing", "bed_contacts_s", "s"};
+inline constexpr Attribute pair_contacts{"/timing", "pair_contacts_s", "s"};
+inline constexpr Attribute statistics{"/timing", "statistics_s", "s"};
+inline constexpr Attribute output{"/timing", "output_s", "s"};
+}  // namespace timing
+
+// The groups whose attributes two runs of the same scene and seed share bit for bit.
+inline constexpr Group kReproducibleGroups[] = {kRun, kStats, kCounts, kChecks, kPrerun};
+
+}  // namespace bedload::run_schema

@@ -1,0 +1,106 @@
+#include "runfile/writing.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace bedload::run_writing {
+
+namespace rs = run_schema;
+
+H5::DSetCreatPropList dataset_plist() {
+    H5::DSetCreatPropList p;
+    H5Pset_obj_track_times(p.getId(), false);
+    return p;
+}
+
+H5::StrType string_type() {
+    H5::StrType t(H5::PredType::C_S1, H5T_VARIABLE);
+    t.setCset(H5T_CSET_UTF8);
+    return t;
+}
+
+H5::Group make_group(H5::H5Location& parent, const std::string& name) {
+    hid_t gcpl = H5Pcreate(H5P_GROUP_CREATE);
+    H5Pset_obj_track_times(gcpl, false);
+    hid_t id = H5Gcreate2(parent.getId(), name.c_str(), H5P_DEFAULT, gcpl, H5P_DEFAULT);
+    H5Pclose(gcpl);
+    if (id < 0) throw std::runtime_error("cannot create HDF5 group " + name);
+    H5::Group g(id);  // takes its own reference to the id
+    H5Gclose(id);
+    return g;
+}
+H5::Group make_group(H5::H5Location& parent, const rs::Group& group) {
+    return make_group(parent, std::string(group.name()));
+}
+H5::Group open_or_make_group(H5::H5File& file, const rs::Group& group) {
+    return file.nameExists(group.path) ? file.openGroup(group.path) : make_group(file, group);
+}
+
+namespace {
+H5::Attribute scalar_attr(H5::H5Object& obj, const std::string& name, const H5::DataType& type) {
+    if (obj.attrExists(name)) return obj.openAttribute(name);
+    return obj.createAttribute(name, type, H5::DataSpace(H5S_SCALAR));
+}
+}  // namespace
+
+void set_attr(H5::H5Object& obj, const std::string& name, const std::string& value) {
+    const H5::StrType t = string_type();
+    const char* c = value.c_str();
+    scalar_attr(obj, name, t).write(t, &c);
+}
+void set_attr(H5::H5Object& obj, const std::string& name, double value) {
+    scalar_attr(obj, name, H5::PredType::NATIVE_DOUBLE).write(H5::PredType::NATIVE_DOUBLE, &value);
+}
+void set_attr_int(H5::H5Object& obj, const std::string& name, std::int64_t value) {
+    scalar_attr(obj, name, H5::PredType::NATIVE_INT64).write(H5::PredType::NATIVE_INT64, &value);
+}
+void set_attr_flag(H5::H5Object& obj, const std::string& name, bool value) {
+    const std::uint8_t v = value ? 1 : 0;
+    scalar_attr(obj, name, H5::PredType::NATIVE_UINT8).write(H5::PredType::NATIVE_UINT8, &v);
+}
+void set_attr(H5::H5Object& obj, const rs::Attribute& a, const std::string& value) {
+    set_attr(obj, std::string(a.name), value);
+}
+void set_attr(H5::H5Object& obj, const rs::Attribute& a, double value) {
+    set_attr(obj, std::string(a.name), value);
+}
+void set_attr_int(H5::H5Object& obj, const rs::Attribute& a, std::int64_t value) {
+    set_attr_int(obj, std::string(a.name), value);
+}
+void set_attr_flag(H5::H5Object& obj, const rs::Attribute& a, bool value) {
+    set_attr_flag(obj, std::string(a.name), value);
+}
+
+void put(H5::Group& g, const rs::Dataset& d, const std::vector<double>& data) {
+    const hsize_t n = data.size();
+    H5::DataSet ds;
+    if (g.nameExists(d.name())) {
+        ds = g.openDataSet(d.name());
+    } else {
+        ds = g.createDataSet(d.name(), H5::PredType::NATIVE_DOUBLE, H5::DataSpace(1, &n),
+                             dataset_plist());
+        if (*d.units) set_attr(ds, rs::kUnits, std::string(d.units));
+    }
+    if (n > 0) ds.write(data.data(), H5::PredType::NATIVE_DOUBLE);
+}
+
+Series::Series(H5::Group& g, const rs::Dataset& d, const H5::PredType& file_type, hsize_t width,
+               hsize_t max_rows) {
+    width_ = width;
+    const int rank = width == 0 ? 1 : 2;
+    hsize_t dims[2] = {0, width}, maxdims[2] = {H5S_UNLIMITED, width};
+    // At most 4096 rows and 64 Ki values per chunk; `max_rows` caps that further.
+    const hsize_t chunk_rows = std::max<hsize_t>(
+        1, std::min<hsize_t>({4096, 65536 / std::max<hsize_t>(width, 1), max_rows}));
+    hsize_t chunk[2] = {chunk_rows, std::max<hsize_t>(1, std::min<hsize_t>(width, 65536))};
+    H5::DSetCreatPropList p = dataset_plist();
+    p.setChunk(rank, chunk);
+    p.setShuffle();
+    // Deflate level 1: higher levels write trajectory frames markedly more slowly for about
+    // the same size (docs/run-file.md; `make bench`'s Output/trajectory_* rows measure it).
+    p.setDeflate(1);
+    ds_ = g.createDataSet(d.name(), file_type, H5::DataSpace(rank, dims, maxdims), p);
+    if (*d.units) set_attr(ds_, rs::kUnits, std::string(d.units));
+}
+
+}  // namespace bedload::run_writing
