@@ -3,8 +3,9 @@
 # through another target. At configure time every target each stage links is listed,
 # following LINK_LIBRARIES and INTERFACE_LINK_LIBRARIES to the end, into
 # stage_links/<stage>.txt; the test StageLinks.* fails when bedload_engine is among them.
-# StageLinks.CheckSeesAnEngineLink runs the same check on a list that holds the engine,
-# and must fail, so the check can fail.
+# StageLinks.CheckSeesAnEngineLink runs the same check on a list that holds the engine and
+# passes only when the check fails for that reason, so the check can fail. Imported targets
+# of other directories (HDF5, PNG, ...) end the walk: they link nothing of the project.
 
 # Appends to `out_var` every target `target` links, directly or through others.
 function(bedload_linked_targets target out_var)
@@ -49,4 +50,5 @@ add_test(NAME StageLinks.CheckSeesAnEngineLink
          COMMAND ${CMAKE_COMMAND} -DLIST=${CMAKE_BINARY_DIR}/stage_links/engine_linked.txt
                  -DSTAGE=a_stage_that_links_the_engine -DFORBIDDEN=bedload_engine
                  -P ${CMAKE_CURRENT_LIST_DIR}/check_stage_links.cmake)
-set_tests_properties(StageLinks.CheckSeesAnEngineLink PROPERTIES WILL_FAIL TRUE)
+set_tests_properties(StageLinks.CheckSeesAnEngineLink PROPERTIES
+  PASS_REGULAR_EXPRESSION "a_stage_that_links_the_engine links bedload_engine")
