@@ -78,11 +78,15 @@ std::string RunFileReader::attr_string(const std::string& obj, const std::string
     return v;
 }
 std::vector<std::string> RunFileReader::attr_names(const std::string& obj) {
-    std::vector<std::string> names;
-    H5::Group g = file_.openGroup(obj);
-    for (int k = 0; k < g.getNumAttrs(); ++k)
-        names.push_back(g.openAttribute(std::uint32_t(k)).getName());
-    return names;
+    const auto names_of = [](const H5::H5Object& o) {
+        std::vector<std::string> names;
+        for (int k = 0; k < o.getNumAttrs(); ++k)
+            names.push_back(o.openAttribute(std::uint32_t(k)).getName());
+        return names;
+    };
+    if (obj != "/" && file_.childObjType(obj) == H5O_TYPE_DATASET)
+        return names_of(file_.openDataSet(obj));
+    return names_of(file_.openGroup(obj));
 }
 
 std::vector<std::string> RunFileReader::dataset_paths() {

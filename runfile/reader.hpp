@@ -51,7 +51,7 @@ class RunFileReader {
     std::int64_t attr_int(const std::string& object_path, const std::string& name);
     std::string attr_string(const std::string& object_path, const std::string& name);
     bool has_attr(const std::string& object_path, const std::string& name);
-    std::vector<std::string> attr_names(const std::string& object_path);
+    std::vector<std::string> attr_names(const std::string& object_path);  // group or dataset
     // Every dataset's path, depth first in the file's link order.
     std::vector<std::string> dataset_paths();
 

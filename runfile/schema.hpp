@@ -207,4 +207,48 @@ inline constexpr Attribute output{"/timing", "output_s", "s"};
 // The groups whose attributes two runs of the same scene and seed share bit for bit.
 inline constexpr Group kReproducibleGroups[] = {kRun, kStats, kCounts, kChecks, kPrerun};
 
+// The whole layout, as tables (tests/test_run_file_schema.cpp holds a written run file
+// to them): every group, every dataset, and every attribute besides the datasets' `units`.
+// Kept by hand as a few lines per group of the file.
+// clang-format off
+inline constexpr Group kGroups[] = {
+    kRoot, kRun, kTrajectories, kEvents, kStats, kStatsBlocks, kStatsHops, kPrerun, kCounts,
+    kChecks, kTiming};
+inline constexpr Dataset kDatasets[] = {
+    kScene,
+    trajectories::t, trajectories::particles, trajectories::x, trajectories::y,
+    trajectories::u, trajectories::v,
+    events::t, events::kind, events::i, events::j, events::x, events::y,
+    stats::profile.y_over_d, stats::profile.existence_pdf, stats::profile.existence_pdf_stderr,
+    stats::profile.u_over_ustar, stats::profile.u_over_ustar_stderr,
+    stats::u_mean, stats::collision_rate, stats::momentum_flux_up,
+    stats_blocks::existence_pdf, stats_blocks::u_over_ustar, stats_blocks::mean_u,
+    stats_blocks::transport_rate, stats_blocks::collisions_per_second,
+    stats_hops::height_over_d, stats_hops::length_over_d, stats_hops::duration,
+    stats_hops::hops_per_sequence,
+    prerun::profile.y_over_d, prerun::profile.existence_pdf,
+    prerun::profile.existence_pdf_stderr, prerun::profile.u_over_ustar,
+    prerun::profile.u_over_ustar_stderr};
+inline constexpr Attribute kAttributes[] = {
+    root::schema, root::code_version, root::complete, root::status, root::failure,
+    root::converged, root::mode, root::scene_name, root::steps_written,
+    kSceneFormat,
+    run::N, run::L, run::dt, run::seed, run::effects, run::integrator, run::collision_timing,
+    run::tau_star, run::mpm_rate, run::settling_speed, run::relaxation_time, run::stop_speed,
+    run::u_star, run::diameter, run::t_end, run::steps,
+    trajectories::x_length, trajectories::x_wrapped, trajectories::stride_steps,
+    events::kinds,
+    stats::mean_u, stats::mean_u_stderr, stats::mean_u_over_ustar, stats::mean_hop_height,
+    stats::mean_hop_length, stats::mean_hop_duration, stats::hops_per_sequence, stats::hops,
+    stats::transport_rate, stats::collisions_per_second, stats::overflow_fraction,
+    stats::duration, stats::blocks, stats::last_change,
+    prerun::mean_u, prerun::simulated, prerun::converged,
+    counts::bed_impacts, counts::particle_collisions, counts::stops, counts::elastic_fallbacks,
+    counts::relaunches, counts::relaunch_waits, counts::pinned,
+    checks::nan_count, checks::max_overlap, checks::max_momentum_error, checks::energy_gains,
+    checks::max_relative_energy_gain, checks::max_events_in_step,
+    timing::wall, timing::prerun, timing::forces_integration, timing::bed_contacts,
+    timing::pair_contacts, timing::statistics, timing::output};
+// clang-format on
+
 }  // namespace bedload::run_schema
