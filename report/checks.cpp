@@ -19,6 +19,8 @@ namespace bedload::report {
 
 namespace {
 
+namespace rs = run_schema;
+
 CheckRow row(const RunData& r, std::string check, std::string value, std::string tolerance,
              bool pass, std::string note = "") {
     CheckRow c;
@@ -43,21 +45,22 @@ std::vector<CheckRow> run_checks(const RunData& r) {
     out.push_back(row(r, "run completed", r.status + (r.failure.empty() ? "" : ": " + r.failure),
                       "complete", r.complete));
     const double tol = r.scene ? r.scene->run.convergence_tol : kNaN;
-    out.push_back(row(r, "statistics converged (block-to-block change)", g(r.stat("last_change")),
+    out.push_back(row(r, "statistics converged (block-to-block change)",
+                      g(r.value(rs::stats::last_change)),
                       fmt::format("≤ {} (run.convergence_tol)", g(tol)), r.converged,
                       r.converged ? "" : "stopped at run.t_end before converging"));
-    const double nan = r.check("nan_count");
+    const double nan = r.value(rs::checks::nan_count);
     out.push_back(row(r, "no NaN or Inf in the state", g(nan), "0", nan == 0));
     const bool collisions = r.group() && r.scene && r.scene->effects.particle_collisions;
     if (collisions) {
-        const double m = r.check("max_momentum_error");
+        const double m = r.value(rs::checks::max_momentum_error);
         out.push_back(row(r, "momentum conserved by every collision (max relative error)", g(m),
                           fmt::format("≤ {:g}", kMomentumTolerance),
                           std::isfinite(m) && m <= kMomentumTolerance));
-        const double gains = r.check("energy_gains");
+        const double gains = r.value(rs::checks::energy_gains);
         out.push_back(row(r, "no collision creates kinetic energy (collisions that did)", g(gains),
                           "0 (beyond 1e-12 relative)", gains == 0));
-        const double ov = r.check("max_overlap_over_d");
+        const double ov = r.value(rs::checks::max_overlap);
         const bool paper = r.scene->numerics.collision_timing == CollisionTiming::paper;
         const double ovtol = paper ? kOverlapTolerancePaper : kOverlapToleranceExact;
         out.push_back(row(
@@ -66,8 +69,9 @@ std::vector<CheckRow> run_checks(const RunData& r) {
             std::isfinite(ov) && ov <= ovtol,
             paper ? "the paper's method resolves each pair once per step, so some overlap remains"
                   : ""));
-        const double stops = r.count("stops"), relaunches = r.count("relaunches");
-        const double n = r.run("N");
+        const double stops = r.value(rs::counts::stops),
+                     relaunches = r.value(rs::counts::relaunches);
+        const double n = r.value(rs::run::N);
         out.push_back(row(r, "no particle lost (stops − relaunches, i.e. waiting to relaunch)",
                           g(stops - relaunches), fmt::format("0 … N = {}", g(n)),
                           stops - relaunches >= 0 && stops - relaunches <= n));
@@ -78,15 +82,15 @@ std::vector<CheckRow> run_checks(const RunData& r) {
         out.push_back(row(r, "∫ p dy/d = 1", fmt::format("{:.12f}", integral),
                           fmt::format("± {:g}", kPdfNormTolerance),
                           std::fabs(integral - 1.0) <= kPdfNormTolerance));
-        const double over = r.stat("overflow_fraction");
+        const double over = r.value(rs::stats::overflow_fraction);
         out.push_back(row(r,
                           "samples inside the statistics range (fraction above stats.max_height_d)",
                           g(over), fmt::format("≤ {:g}", kOverflowTolerance),
                           std::isfinite(over) && over <= kOverflowTolerance));
     }
     if (r.group() && r.prerun && r.has_stats) {
-        const double q = r.stat("transport_rate_m2_s"), qb = r.run("mpm_rate_m2_s");
-        const double ratio_u = r.stat("mean_u_m_s") / RunData::get(r.prerun_attr, "mean_u_m_s");
+        const double q = r.value(rs::stats::transport_rate), qb = r.value(rs::run::mpm_rate);
+        const double ratio_u = r.value(rs::stats::mean_u) / r.value(rs::prerun::mean_u);
         const double rel = std::fabs(q / qb - ratio_u) / ratio_u;
         out.push_back(row(
             r, "transport rate consistent with N from MPM: q/q_B vs ū/ū_pre (relative difference)",
@@ -106,7 +110,7 @@ std::string compare_files(const std::string& a_path, const std::string& b_path,
     RunFileReader a(a_path), b(b_path);
     compared = 0;
     for (const auto& p : a.dataset_paths()) {
-        if (p == run_schema::kScene.path) {
+        if (p == rs::kScene.path) {
             if (a.scene_yaml() != b.scene_yaml()) return "the effective scene differs";
             ++compared;
             continue;
@@ -123,7 +127,7 @@ std::string compare_files(const std::string& a_path, const std::string& b_path,
         }
         ++compared;
     }
-    for (const run_schema::Group& group : run_schema::kReproducibleGroups) {
+    for (const rs::Group& group : rs::kReproducibleGroups) {
         const std::string grp = group.path;
         if (!a.has(group)) continue;
         for (const auto& name : a.attr_names(grp)) {
@@ -217,7 +221,7 @@ DeterminismResult determinism_check(const RunData& r, const fs::path& work_dir, 
     if (!r.scene) return skip("its scene does not load: " + r.scene_error);
     if (r.code_version != BEDLOAD_VERSION)
         return skip(fmt::format("written by {}, this is {}", r.code_version, BEDLOAD_VERSION));
-    const double wall = r.time("wall_s");
+    const double wall = r.value(rs::timing::wall);
     if (!(wall <= limit_s))
         return skip(fmt::format("the run took {:.3g} s (limit {:g} s)", wall, limit_s));
     fs::create_directories(work_dir);

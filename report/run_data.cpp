@@ -26,6 +26,20 @@ std::string RunData::problem() const {
     return {};
 }
 
+double RunData::value(const run_schema::Attribute& a) const {
+    namespace rs = run_schema;
+    const std::string object = a.object;
+    const std::map<std::string, double>* numbers = object == rs::kRun.path      ? &run_num
+                                                   : object == rs::kStats.path  ? &stats_attr
+                                                   : object == rs::kCounts.path ? &counts
+                                                   : object == rs::kChecks.path ? &checks
+                                                   : object == rs::kTiming.path ? &timing
+                                                   : object == rs::kPrerun.path ? &prerun_attr
+                                                   : object == rs::kRoot.path   ? &root_num
+                                                                                : nullptr;
+    return numbers ? get(*numbers, a.name) : kNaN;
+}
+
 namespace {
 
 namespace rs = run_schema;

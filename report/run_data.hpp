@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/scene.hpp"
+#include "runfile/schema.hpp"
 
 namespace bedload::report {
 
@@ -58,6 +59,8 @@ struct RunData {
     double count(const std::string& k) const { return get(counts, k); }
     double check(const std::string& k) const { return get(checks, k); }
     double time(const std::string& k) const { return get(timing, k); }
+    // The attribute `a` of /run, /stats, /counts, /checks, /timing or /prerun (NaN if absent).
+    double value(const run_schema::Attribute& a) const;
     std::string run_text(const std::string& k) const {
         auto it = run_str.find(k);
         return it == run_str.end() ? std::string() : it->second;
