@@ -54,6 +54,7 @@ endif()
 
 # The stages in the order they depend on each other; app/ links every stage into the CLI.
 add_subdirectory(core)
+add_subdirectory(runfile)
 add_subdirectory(engine)
 add_subdirectory(render)
 add_subdirectory(report)

@@ -9,6 +9,7 @@
 #include "app/commands.hpp"
 #include "engine/run_file.hpp"
 #include "engine/simulation.hpp"
+#include "runfile/reader.hpp"
 
 namespace bedload::app {
 

@@ -1,21 +1,25 @@
 #include "report/checks.hpp"
 
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <spawn.h>
+#include <sys/wait.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cstring>
+#include <fstream>
 #include <functional>
 
-#include "engine/run_file.hpp"
-#include "engine/simulation.hpp"
+#include "runfile/reader.hpp"
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
+extern char** environ;
 
 namespace bedload::report {
 
 namespace {
+
+namespace rs = run_schema;
 
 CheckRow row(const RunData& r, std::string check, std::string value, std::string tolerance,
              bool pass, std::string note = "") {
@@ -41,21 +45,22 @@ std::vector<CheckRow> run_checks(const RunData& r) {
     out.push_back(row(r, "run completed", r.status + (r.failure.empty() ? "" : ": " + r.failure),
                       "complete", r.complete));
     const double tol = r.scene ? r.scene->run.convergence_tol : kNaN;
-    out.push_back(row(r, "statistics converged (block-to-block change)", g(r.stat("last_change")),
+    out.push_back(row(r, "statistics converged (block-to-block change)",
+                      g(r.value(rs::stats::last_change)),
                       fmt::format("≤ {} (run.convergence_tol)", g(tol)), r.converged,
                       r.converged ? "" : "stopped at run.t_end before converging"));
-    const double nan = r.check("nan_count");
+    const double nan = r.value(rs::checks::nan_count);
     out.push_back(row(r, "no NaN or Inf in the state", g(nan), "0", nan == 0));
     const bool collisions = r.group() && r.scene && r.scene->effects.particle_collisions;
     if (collisions) {
-        const double m = r.check("max_momentum_error");
+        const double m = r.value(rs::checks::max_momentum_error);
         out.push_back(row(r, "momentum conserved by every collision (max relative error)", g(m),
                           fmt::format("≤ {:g}", kMomentumTolerance),
                           std::isfinite(m) && m <= kMomentumTolerance));
-        const double gains = r.check("energy_gains");
+        const double gains = r.value(rs::checks::energy_gains);
         out.push_back(row(r, "no collision creates kinetic energy (collisions that did)", g(gains),
                           "0 (beyond 1e-12 relative)", gains == 0));
-        const double ov = r.check("max_overlap_over_d");
+        const double ov = r.value(rs::checks::max_overlap);
         const bool paper = r.scene->numerics.collision_timing == CollisionTiming::paper;
         const double ovtol = paper ? kOverlapTolerancePaper : kOverlapToleranceExact;
         out.push_back(row(
@@ -64,8 +69,9 @@ std::vector<CheckRow> run_checks(const RunData& r) {
             std::isfinite(ov) && ov <= ovtol,
             paper ? "the paper's method resolves each pair once per step, so some overlap remains"
                   : ""));
-        const double stops = r.count("stops"), relaunches = r.count("relaunches");
-        const double n = r.run("N");
+        const double stops = r.value(rs::counts::stops),
+                     relaunches = r.value(rs::counts::relaunches);
+        const double n = r.value(rs::run::N);
         out.push_back(row(r, "no particle lost (stops − relaunches, i.e. waiting to relaunch)",
                           g(stops - relaunches), fmt::format("0 … N = {}", g(n)),
                           stops - relaunches >= 0 && stops - relaunches <= n));
@@ -76,15 +82,15 @@ std::vector<CheckRow> run_checks(const RunData& r) {
         out.push_back(row(r, "∫ p dy/d = 1", fmt::format("{:.12f}", integral),
                           fmt::format("± {:g}", kPdfNormTolerance),
                           std::fabs(integral - 1.0) <= kPdfNormTolerance));
-        const double over = r.stat("overflow_fraction");
+        const double over = r.value(rs::stats::overflow_fraction);
         out.push_back(row(r,
                           "samples inside the statistics range (fraction above stats.max_height_d)",
                           g(over), fmt::format("≤ {:g}", kOverflowTolerance),
                           std::isfinite(over) && over <= kOverflowTolerance));
     }
     if (r.group() && r.prerun && r.has_stats) {
-        const double q = r.stat("transport_rate_m2_s"), qb = r.run("mpm_rate_m2_s");
-        const double ratio_u = r.stat("mean_u_m_s") / RunData::get(r.prerun_attr, "mean_u_m_s");
+        const double q = r.value(rs::stats::transport_rate), qb = r.value(rs::run::mpm_rate);
+        const double ratio_u = r.value(rs::stats::mean_u) / r.value(rs::prerun::mean_u);
         const double rel = std::fabs(q / qb - ratio_u) / ratio_u;
         out.push_back(row(
             r, "transport rate consistent with N from MPM: q/q_B vs ū/ū_pre (relative difference)",
@@ -97,28 +103,14 @@ std::vector<CheckRow> run_checks(const RunData& r) {
 
 namespace {
 
-// Every dataset path of a file (recursively), and every numeric attribute of the groups
-// that must not change between two runs of the same scene and seed.
-void list_datasets(H5::Group grp, const std::string& prefix, std::vector<std::string>& out) {
-    for (hsize_t i = 0; i < grp.getNumObjs(); ++i) {
-        const std::string name = grp.getObjnameByIdx(i);
-        const std::string path = prefix + "/" + name;
-        const H5G_obj_t type = grp.getObjTypeByIdx(i);
-        if (type == H5G_GROUP)
-            list_datasets(grp.openGroup(name), path, out);
-        else if (type == H5G_DATASET)
-            out.push_back(path);
-    }
-}
-
+// Every dataset of the first file, and every numeric attribute of the groups that must not
+// change between two runs of the same scene and seed, compared with the second file.
 std::string compare_files(const std::string& a_path, const std::string& b_path,
                           std::size_t& compared) {
     RunFileReader a(a_path), b(b_path);
-    std::vector<std::string> sets;
-    list_datasets(a.file().openGroup("/"), "", sets);
     compared = 0;
-    for (const auto& p : sets) {
-        if (p == "/scene") {
+    for (const auto& p : a.dataset_paths()) {
+        if (p == rs::kScene.path) {
             if (a.scene_yaml() != b.scene_yaml()) return "the effective scene differs";
             ++compared;
             continue;
@@ -135,8 +127,9 @@ std::string compare_files(const std::string& a_path, const std::string& b_path,
         }
         ++compared;
     }
-    for (const char* grp : {"/run", "/stats", "/counts", "/checks", "/prerun"}) {
-        if (!a.has(grp)) continue;
+    for (const rs::Group& group : rs::kReproducibleGroups) {
+        const std::string grp = group.path;
+        if (!a.has(group)) continue;
         for (const auto& name : a.attr_names(grp)) {
             double va = 0, vb = 0;
             try {
@@ -158,9 +151,62 @@ std::string compare_files(const std::string& a_path, const std::string& b_path,
     return {};
 }
 
+// The last non-empty line of a text file, without the binary's "bedload: " prefix.
+std::string last_line(const fs::path& path) {
+    std::ifstream in(path);
+    std::string line, last;
+    while (std::getline(in, line))
+        if (!line.empty()) last = line;
+    const std::string prefix = "bedload: ";
+    return last.starts_with(prefix) ? last.substr(prefix.size()) : last;
+}
+
+// Runs `bedload run INPUT -o OUTPUT --threads 1` as a user would: standard output
+// discarded, standard error kept in `err`. Returns why it failed (empty when it did not).
+std::string run_bedload(const std::string& bedload, const std::string& input,
+                        const std::string& output, const fs::path& err) {
+    std::vector<std::string> args = {"bedload", "run", input, "-o", output, "--threads", "1"};
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t files;
+    posix_spawn_file_actions_init(&files);
+    posix_spawn_file_actions_addopen(&files, 0, "/dev/null", O_RDONLY, 0);
+    posix_spawn_file_actions_addopen(&files, 1, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&files, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    pid_t pid = 0;
+    const int spawned = posix_spawn(&pid, bedload.c_str(), &files, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&files);
+    if (spawned != 0) return fmt::format("cannot start {}: {}", bedload, std::strerror(spawned));
+    int status = 0;
+    while (waitpid(pid, &status, 0) < 0)
+        if (errno != EINTR) return fmt::format("cannot wait for {}", bedload);
+    if (WIFSIGNALED(status)) return fmt::format("killed by signal {}", WTERMSIG(status));
+    if (WEXITSTATUS(status) == 0) return {};
+    const std::string why = last_line(err);
+    return why.empty() ? fmt::format("exit status {}", WEXITSTATUS(status)) : why;
+}
+
+// The run file under a name `bedload run` reads as a run file (RUN.h5): itself, or a link.
+std::string as_run_file_name(const RunData& r, const fs::path& work_dir) {
+    if (r.path.ends_with(".h5") || r.path.ends_with(".h5.part")) return r.path;
+    const fs::path link = work_dir / (r.role + "-source.h5");
+    std::error_code ec;
+    fs::remove(link, ec);
+    fs::create_symlink(fs::absolute(r.path), link);
+    return link.string();
+}
+
 }  // namespace
 
-DeterminismResult determinism_check(const RunData& r, const fs::path& work_dir, double limit_s) {
+std::string running_binary() {
+    std::error_code ec;
+    const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+    return ec ? std::string("/proc/self/exe") : self.string();
+}
+
+DeterminismResult determinism_check(const RunData& r, const fs::path& work_dir, double limit_s,
+                                    const std::string& bedload) {
     DeterminismResult res;
     const std::string check = "determinism: re-run of the stored scene, 1 thread, bit for bit";
     auto skip = [&](const std::string& why) {
@@ -175,37 +221,32 @@ DeterminismResult determinism_check(const RunData& r, const fs::path& work_dir, 
     if (!r.scene) return skip("its scene does not load: " + r.scene_error);
     if (r.code_version != BEDLOAD_VERSION)
         return skip(fmt::format("written by {}, this is {}", r.code_version, BEDLOAD_VERSION));
-    const double wall = r.time("wall_s");
+    const double wall = r.value(rs::timing::wall);
     if (!(wall <= limit_s))
         return skip(fmt::format("the run took {:.3g} s (limit {:g} s)", wall, limit_s));
     fs::create_directories(work_dir);
-    const fs::path out = work_dir / (r.role + "-rerun.h5");
+    const fs::path out = work_dir / (r.role + "-rerun.h5"),
+                   err = work_dir / (r.role + "-rerun.err");
     std::error_code ec;
     fs::remove(out, ec);
     const auto t0 = std::chrono::steady_clock::now();
-#ifdef _OPENMP
-    const int threads = omp_get_max_threads();
-    omp_set_num_threads(1);
-#endif
     std::string diff;
     std::size_t compared = 0;
     try {
-        {
-            RunFileWriter writer(out.string());
-            simulate(*r.scene, &writer);
-        }
-        diff = compare_files(r.path, out.string(), compared);
+        const std::string input = as_run_file_name(r, work_dir);
+        diff = run_bedload(bedload.empty() ? running_binary() : bedload, input, out.string(), err);
+        if (input != r.path) fs::remove(input, ec);
+        if (!diff.empty())
+            diff = "the re-run failed: " + diff;
+        else
+            diff = compare_files(r.path, out.string(), compared);
     } catch (const H5::Exception& e) {
         diff = cat("the re-run failed: ", e.getDetailMsg());
     } catch (const std::exception& e) {
         diff = std::string("the re-run failed: ") + e.what();
     }
-#ifdef _OPENMP
-    omp_set_num_threads(threads);
-#endif
     res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    fs::remove(out, ec);
-    fs::remove(out.string() + ".part", ec);
+    for (const fs::path& p : {out, fs::path(out.string() + ".part"), err}) fs::remove(p, ec);
     if (diff.empty())
         res.row = row(r, check, fmt::format("identical ({} datasets and attributes)", compared),
                       "identical", true, fmt::format("re-run took {:.2g} s", res.wall_s));

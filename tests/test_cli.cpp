@@ -10,7 +10,7 @@
 
 #include "core/physics.hpp"
 #include "core/scene.hpp"
-#include "engine/run_file.hpp"
+#include "runfile/reader.hpp"
 #include "test_util.hpp"
 
 using namespace bedload;

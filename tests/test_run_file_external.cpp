@@ -8,7 +8,7 @@
 #include <regex>
 
 #include "core/scene.hpp"
-#include "engine/run_file.hpp"
+#include "runfile/reader.hpp"
 #include "test_util.hpp"
 
 using namespace bedload;

@@ -28,7 +28,7 @@
 
 #include "core/scene.hpp"
 #include "engine/rng.hpp"
-#include "engine/run_file.hpp"
+#include "runfile/reader.hpp"
 #include "tests/test_util.hpp"
 
 namespace fs = std::filesystem;
