@@ -35,10 +35,10 @@ double predicted_bytes(const Scene& s, double n) {
     return traj + events + 200e3;
 }
 
-// What writing the trajectories costs beside the simulation, at large N: a frame of all
-// N particles took as long as 16 steps of table 1's flow in double and 6 in float32
-// (make bench, Output/trajectory_* against Step/full_physics at 1e5, session 13), rounded
-// up here to err towards warning; denser flows step more slowly, so for them it overstates.
+// What writing the trajectories costs beside the simulation, at large N, in steps of
+// table 1's flow per frame of all N particles: `make bench` measures it (the rows
+// Output/trajectory_* against Step/full_physics at 1e5, docs/bench.md); the figures here
+// round it up to err towards warning. Denser flows step more slowly, so for them it overstates.
 double output_to_simulation(const Scene& s, double n) {
     if (!s.output.trajectories || n <= 0) return 0.0;
     const double steps_per_frame = s.output.float32 ? 10.0 : 20.0;
@@ -70,9 +70,7 @@ void register_validate(CLI::App& app) {
         fmt::print("scene {} ({}): valid\n", s.name, *scene_path);
         fmt::print("effects: ");
         for (const auto& e : s.effects.names()) fmt::print("{} ", e);
-        fmt::print(
-            "\n\nderived quantities (precedence of spec 1.7: u* drives the flow, tau* the "
-            "count)\n");
+        fmt::print("\n\nderived quantities (precedence: u* drives the flow, tau* the count)\n");
         fmt::print("  tau* from u*           {:.4g}   = u*^2 / ((s-1) g d)\n",
                    d.tau_star_from_u_star);
         fmt::print("  tau* used for MPM      {:.4g}   ({})\n", d.tau_star,

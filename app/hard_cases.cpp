@@ -9,9 +9,9 @@
 #include <sstream>
 
 #include "app/json_file.hpp"
-#include "app/strict_yaml.hpp"
 #include "app/study.hpp"
 #include "core/physics.hpp"
+#include "core/strict_yaml.hpp"
 #include "engine/simulation.hpp"
 
 namespace bedload::app {
@@ -20,25 +20,17 @@ namespace fs = std::filesystem;
 
 std::vector<HardCase> load_hard_cases(const std::string& dir) {
     const std::string path = (fs::path(dir) / "cases.yaml").string();
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(fmt::format("{}: cannot open the hard-case list", path));
-    std::stringstream ss;
-    ss << in.rdbuf();
-    YAML::Node root;
-    try {
-        root = YAML::Load(ss.str());
-    } catch (const YAML::ParserException& e) {
-        throw InputError(fmt::format("{}:{}: YAML syntax error: {}", path, e.mark.line + 1, e.msg));
-    }
-    reject_duplicate_keys(root, path);
-    StrictMap top(root, "", path);
+    const YamlOrigin where{path, Wording::app, {}};
+    const YAML::Node root = load_yaml(read_text_file(path, "hard-case list"), path);
+    reject_duplicate_keys(root, where);
+    StrictMap top(root, "", where);
     const YAML::Node list = top.raw("cases");
     if (!list.IsSequence() || list.size() == 0)
         top.fail_at(list, "cases", "must be a non-empty list of cases");
     top.finish();
     std::vector<HardCase> out;
     for (std::size_t i = 0; i < list.size(); ++i) {
-        StrictMap m(list[i], fmt::format("cases[{}]", i), path);
+        StrictMap m(list[i], fmt::format("cases[{}]", i), where);
         HardCase c;
         c.name = m.text("case", "");
         if (c.name.empty()) m.fail_at(list[i], "case", "is required (the case's name)");
@@ -52,27 +44,29 @@ std::vector<HardCase> load_hard_cases(const std::string& dir) {
         c.set = m.strings("set", {});
         {
             StrictMap st = m.child("steps");
-            c.short_steps = std::uint64_t(st.integer("short", 1000, 1, 100'000'000));
+            c.short_steps = std::uint64_t(st.integer("short", 1000, {1, 100'000'000}));
             c.long_steps =
-                std::uint64_t(st.integer("long", (long long)c.short_steps, 1, 1'000'000'000));
+                std::uint64_t(st.integer("long", (long long)c.short_steps, {1, 1'000'000'000}));
             st.finish();
         }
-        c.overlap_tolerance_d = m.number("overlap_tolerance_d", c.overlap_tolerance_d, 0.0, 1.0);
-        c.momentum_tolerance = m.number("momentum_tolerance", c.momentum_tolerance, 0.0, 1.0);
-        c.max_speed = m.number("max_speed", c.max_speed, 0.0, 1e6);
+        c.overlap_tolerance_d =
+            m.number("overlap_tolerance_d", c.overlap_tolerance_d, closed(0.0, 1.0));
+        c.momentum_tolerance =
+            m.number("momentum_tolerance", c.momentum_tolerance, closed(0.0, 1.0));
+        c.max_speed = m.number("max_speed", c.max_speed, closed(0.0, 1e6));
         c.long_only = m.flag("long_only", false);
         if (m.present("expect_error")) c.expect_error = m.text("expect_error", "");
         auto count = [&](const char* key, std::optional<std::uint64_t>& field) {
-            if (m.present(key)) field = std::uint64_t(m.integer(key, 0, 0, 1'000'000'000'000));
+            if (m.present(key)) field = std::uint64_t(m.integer(key, 0, {0, 1'000'000'000'000}));
         };
         count("min_collisions", c.min_collisions);
         count("max_collisions", c.max_collisions);
         count("min_stops", c.min_stops);
         count("max_contacts_before_stop", c.max_contacts_before_stop);
         count("max_events_in_step", c.max_events_in_step);
-        if (m.present("min_y_d")) c.min_y_d = m.number("min_y_d", 0, -10.0, 100.0);
+        if (m.present("min_y_d")) c.min_y_d = m.number("min_y_d", 0, closed(-10.0, 100.0));
         if (m.present("total_momentum_tolerance"))
-            c.total_momentum_tolerance = m.number("total_momentum_tolerance", 0, 0.0, 1.0);
+            c.total_momentum_tolerance = m.number("total_momentum_tolerance", 0, closed(0.0, 1.0));
         m.finish();
         out.push_back(c);
     }

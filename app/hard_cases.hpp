@@ -1,4 +1,4 @@
-// The hard-case suite (spec 3, issue 6): small scenes that must stay numerically
+// The hard-case suite: small scenes that must stay numerically
 // stable, each run with assertions on the invariants of every run (N constant, no
 // residual overlap beyond a stated tolerance, momentum conserved and no energy created
 // by any collision, no NaN or Inf, bounded speed) plus the checks of its own case.
@@ -43,7 +43,7 @@ struct CheckResult {
 std::vector<HardCase> load_hard_cases(const std::string& dir);
 // Runs one case; the long version when `long_version`.
 std::vector<CheckResult> run_hard_case(const HardCase& c, bool long_version);
-// The spec-4 checks JSON: a list of {case, check, value, tolerance, pass}.
+// The checks JSON: a list of {case, check, value, tolerance, pass}.
 std::string checks_json(const std::vector<CheckResult>& checks);
 
 }  // namespace bedload::app

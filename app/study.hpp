@@ -1,4 +1,4 @@
-// The accuracy study (issue 6, spec 2.1): what accuracy costs in time. It sweeps
+// The accuracy study (docs/accuracy.md): what accuracy costs in time. It sweeps
 // integrator x dt x contact timing over a base scene and measures, for each point,
 // the error against a converged reference and the wall time per simulated second.
 //   - hops: one particle over a flat bed with a fixed, cycled sequence of rebound
@@ -106,6 +106,9 @@ struct StudyResult {
     std::vector<ConvergenceOrder> orders;
     double wall_seconds = 0;
 };
+
+// The name of a point of the sweep: integrator/dt/timing.
+std::string setting(IntegratorKind k, double dt, CollisionTiming c);
 
 StudyResult run_accuracy_study(const StudyConfig& config,
                                const std::function<void(double)>& progress = {});

@@ -6,3 +6,10 @@ add_library(bedload_core STATIC ${BEDLOAD_CORE_SOURCES})
 target_include_directories(bedload_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_definitions(bedload_core PUBLIC BEDLOAD_VERSION="${PROJECT_VERSION}+${BEDLOAD_GIT_VERSION}")
 target_link_libraries(bedload_core PUBLIC bedload_flags yaml-cpp fmt::fmt OpenMP::OpenMP_CXX)
+
+# docs/scene.md's key tables are printed from the table of keys:
+# `cmake --build build --target scene_doc` rewrites them (tests/test_docs.cpp checks them).
+add_executable(bedload_scene_doc tools/write_scene_doc.cpp)
+target_link_libraries(bedload_scene_doc PRIVATE bedload_core)
+add_custom_target(scene_doc COMMAND bedload_scene_doc ${CMAKE_SOURCE_DIR}/docs/scene.md
+                  DEPENDS bedload_scene_doc VERBATIM)

@@ -1,5 +1,7 @@
 // The scene: everything a run needs, read from YAML with strict checking, and
-// written back as the effective scene so that a run file reproduces itself.
+// written back as the effective scene so that a run file reproduces itself. Each
+// field's default here is the key's default; the keys themselves (ranges, units,
+// meanings) are declared once in core/scene_keys.cpp.
 #pragma once
 #include <cstdint>
 #include <optional>
@@ -62,8 +64,8 @@ struct Scene {
         std::optional<double> depth;          // informational [m]
         std::optional<double> slope;          // informational
         std::optional<double> mean_velocity;  // informational [m/s]
-        double log_origin_d = -0.25;          // y0 / d (assumption, spec 1.1)
-        double roughness_d = 1.0;             // ks / d (assumption, spec 1.1)
+        double log_origin_d = -0.25;          // y0 / d (assumption)
+        double roughness_d = 1.0;             // ks / d (assumption)
         double kappa = 0.4;                   // von Karman constant
         bool operator==(const Flow&) const = default;
     } flow;
@@ -151,6 +153,8 @@ struct Scene {
         bool operator==(const Turbulence&) const = default;
     } turbulence;
 
+    // Read by `bedload render` only, never by the simulation; the scene carries it so
+    // that the run file keeps the render settings with the run.
     struct Render {
         int frames = 16;
         double interval = 0.02;
@@ -185,8 +189,5 @@ std::string to_string(BedModel);
 std::string to_string(IntegratorKind);
 std::string to_string(CollisionTiming);
 std::string to_string(ColorBy);
-
-// Levenshtein distance, for "did you mean" suggestions.
-std::size_t edit_distance(const std::string& a, const std::string& b);
 
 }  // namespace bedload

@@ -1,5 +1,5 @@
 // The scene: strict YAML loading, `--set` overrides, and the effective scene's
-// round trip load(emit(s)) == s (spec 4, "Scene YAML"; issue 2, "Bad input").
+// round trip load(emit(s)) == s, and the first line of each error a user sees.
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
