@@ -96,102 +96,103 @@ double wrapped_dx(const PeriodicX& p, double a, double b) {
 
 }  // namespace
 
-std::vector<CheckResult> run_hard_case(const HardCase& c, bool long_version) {
-    Recorder rec{c, {}};
-    const std::uint64_t steps = long_version ? c.long_steps : c.short_steps;
+namespace {
+
+// The case's scene, run for `steps` steps with a spin-up of at most half of them.
+Scene scene_for(const Scene& loaded, std::uint64_t steps) {
+    Scene scene = loaded;
+    scene.run.t_end = double(steps) * scene.numerics.dt;
+    scene.run.spin_up = std::min(scene.run.spin_up, 0.5 * scene.run.t_end);
+    return scene;
+}
+
+// A case that must fail, at load time or in the run, with a message that names the fix.
+std::vector<CheckResult> expected_error_checks(const HardCase& c, std::uint64_t steps) {
     Scene scene;
     try {
         scene = load_scene_file(c.scene_path, c.set);
     } catch (const std::exception& e) {
-        if (!c.expect_error) throw;
-        scene = Scene{};
-        rec.out.push_back({c.name, "error_names_fix", 0, e.what(), 0, *c.expect_error,
-                           std::string(e.what()).find(*c.expect_error) != std::string::npos,
-                           "rejected at load time"});
-        return rec.out;
+        return {{c.name, "error_names_fix", 0, e.what(), 0, *c.expect_error,
+                 std::string(e.what()).find(*c.expect_error) != std::string::npos,
+                 "rejected at load time"}};
     }
-    scene.run.t_end = double(steps) * scene.numerics.dt;
-    scene.run.spin_up = std::min(scene.run.spin_up, 0.5 * scene.run.t_end);
-
-    if (c.expect_error) {
-        // The case must fail with a message that names the fix.
-        std::string message;
-        try {
-            simulate(scene, nullptr);
-        } catch (const std::exception& e) {
-            message = e.what();
-        }
-        const bool pass = !message.empty() && message.find(*c.expect_error) != std::string::npos;
-        rec.out.push_back({c.name, "error_names_fix", 0, message.empty() ? "no error" : message, 0,
-                           *c.expect_error, pass, ""});
-        return rec.out;
-    }
-
-    std::optional<Prerun> prerun;
-    const Scene eff = resolve_scene(scene, prerun);
-    const std::size_t n = eff.mode == Mode::group ? std::size_t(*eff.particles.count) : 1;
-    Engine e(eff, StreamDomain::particle, n, eff.domain.length.value_or(0.0));
+    std::string message;
     try {
-        start_particles(eff, prerun ? &*prerun : nullptr, e);  // as `run` starts
-    } catch (const InputError& err) {
-        throw InputError(fmt::format("{}: {}", c.scene_path, err.what()));
+        simulate(scene_for(scene, steps), nullptr);
+    } catch (const std::exception& e) {
+        message = e.what();
     }
-    auto& s = e.state();
-    const double d = eff.sediment.diameter;
-    const double m = e.physics().mass;
-    auto momentum = [&](double& px, double& py, double& scale) {
-        px = py = scale = 0;
-        for (std::size_t i = 0; i < n; ++i) {
-            px += m * s.u[i];
-            py += m * s.v[i];
-            scale += m * std::hypot(s.u[i], s.v[i]);
-        }
-    };
-    double px0, py0, scale0;
-    momentum(px0, py0, scale0);
+    const bool pass = !message.empty() && message.find(*c.expect_error) != std::string::npos;
+    return {{c.name, "error_names_fix", 0, message.empty() ? "no error" : message, 0,
+             *c.expect_error, pass, ""}};
+}
 
+// The particles' total momentum, and the sum of the magnitudes (its scale).
+struct Momentum {
+    double px = 0, py = 0, scale = 0;
+};
+Momentum momentum_of(Engine& e, std::size_t n) {
+    const auto& s = e.state();
+    const double m = e.physics().mass;
+    Momentum out;
+    for (std::size_t i = 0; i < n; ++i) {
+        out.px += m * s.u[i];
+        out.py += m * s.v[i];
+        out.scale += m * std::hypot(s.u[i], s.v[i]);
+    }
+    return out;
+}
+
+// What the steps of a case showed.
+struct Observed {
     std::uint64_t first_stop_contacts = 0, contacts = 0, max_events = 0, non_finite = 0;
     bool stopped = false;
     double max_speed = 0, min_y = 1e300, max_momentum_drift = 0;
     std::string failure;
     std::uint64_t done = 0;
+};
+
+Observed run_steps(Engine& e, const HardCase& c, std::size_t n, std::uint64_t steps) {
+    auto& s = e.state();
+    const Momentum start = momentum_of(e, n);
+    Observed o;
     try {
-        for (; done < steps; ++done) {
-            e.step(done, true);
+        for (; o.done < steps; ++o.done) {
+            e.step(o.done, true);
             std::uint64_t events = 0;
             for (const Event& ev : e.step_events()) {
                 if (ev.kind == EventKind::bed_impact || ev.kind == EventKind::particle_collision)
                     ++events;
-                if (ev.kind == EventKind::bed_impact && !stopped) ++contacts;
-                if (ev.kind == EventKind::stop && !stopped) {
-                    stopped = true;
-                    first_stop_contacts = contacts;
+                if (ev.kind == EventKind::bed_impact && !o.stopped) ++o.contacts;
+                if (ev.kind == EventKind::stop && !o.stopped) {
+                    o.stopped = true;
+                    o.first_stop_contacts = o.contacts;
                 }
             }
-            max_events = std::max(max_events, events);
+            o.max_events = std::max(o.max_events, events);
             for (std::size_t i = 0; i < n; ++i) {
                 const double sp = std::hypot(s.u[i], s.v[i]);
-                if (!std::isfinite(sp + s.x[i] + s.y[i])) ++non_finite;
-                max_speed = std::max(max_speed, sp);
-                min_y = std::min(min_y, s.y[i]);
+                if (!std::isfinite(sp + s.x[i] + s.y[i])) ++o.non_finite;
+                o.max_speed = std::max(o.max_speed, sp);
+                o.min_y = std::min(o.min_y, s.y[i]);
             }
             if (c.total_momentum_tolerance) {
-                double px, py, scale;
-                momentum(px, py, scale);
-                max_momentum_drift = std::max(
-                    max_momentum_drift, std::hypot(px - px0, py - py0) / std::max(scale0, 1e-300));
+                const Momentum now = momentum_of(e, n);
+                o.max_momentum_drift = std::max(o.max_momentum_drift,
+                                                std::hypot(now.px - start.px, now.py - start.py) /
+                                                    std::max(start.scale, 1e-300));
             }
         }
     } catch (const std::exception& ex) {
-        failure = ex.what();
+        o.failure = ex.what();
     }
-    rec.out.push_back({c.name, "runs_to_completion", double(done), failure, double(steps), "",
-                       failure.empty() && done == steps, failure.empty() ? "" : failure});
-    rec.at_most("no_nan_inf", double(e.nan_count() + non_finite), 0.0);
-    rec.at_most("n_constant", std::abs(double(s.size()) - double(n)), 0.0,
-                fmt::format("N = {}", n));
+    return o;
+}
 
-    // Residual overlap: the engine's measure at the start of every step, and after the last.
+// Residual overlap: the engine's measure at the start of every step, and after the last.
+double residual_overlap(Engine& e, const Scene& eff, std::size_t n) {
+    const auto& s = e.state();
+    const double d = eff.sediment.diameter;
     double overlap = e.contacts().counters().max_overlap;
     if (eff.effects.particle_collisions)
         for (std::size_t i = 0; i < n; ++i)
@@ -201,30 +202,63 @@ std::vector<CheckResult> run_hard_case(const HardCase& c, bool long_version) {
                     std::hypot(wrapped_dx(e.periodic(), s.x[i], s.x[j]), s.y[i] - s.y[j]);
                 overlap = std::max(overlap, d - dist);
             }
-    rec.at_most("max_overlap_d", std::max(0.0, overlap) / d, c.overlap_tolerance_d,
-                to_string(eff.numerics.collision_timing) + " contact timing");
+    return std::max(0.0, overlap);
+}
+
+// The case's own checks, beside the invariants of every run.
+void record_case_checks(Recorder& rec, const HardCase& c, Engine& e, const Observed& o, double d) {
     const auto& k = e.contacts().counters();
-    rec.at_most("max_momentum_error", k.max_momentum_error, c.momentum_tolerance,
-                fmt::format("{} collisions", k.particle_collisions));
-    rec.at_most("energy_gains", double(k.energy_gains), 0.0,
-                fmt::format("largest relative gain {:.3g}", k.max_relative_energy_gain));
-    rec.at_most("max_speed_m_s", max_speed, c.max_speed, "bounded energy");
     if (c.min_collisions)
         rec.at_least("collisions", double(k.particle_collisions), double(*c.min_collisions));
     if (c.max_collisions)
         rec.at_most("collisions_at_most", double(k.particle_collisions), double(*c.max_collisions));
     if (c.min_stops) rec.at_least("stops", double(k.stops), double(*c.min_stops));
     if (c.max_contacts_before_stop)
-        rec.at_most("contacts_before_stop",
-                    stopped ? double(first_stop_contacts) : std::numeric_limits<double>::infinity(),
-                    double(*c.max_contacts_before_stop),
-                    stopped ? "" : "the stop criterion was never reached");
+        rec.at_most(
+            "contacts_before_stop",
+            o.stopped ? double(o.first_stop_contacts) : std::numeric_limits<double>::infinity(),
+            double(*c.max_contacts_before_stop),
+            o.stopped ? "" : "the stop criterion was never reached");
     if (c.max_events_in_step)
-        rec.at_most("max_events_in_step", double(max_events), double(*c.max_events_in_step),
+        rec.at_most("max_events_in_step", double(o.max_events), double(*c.max_events_in_step),
                     fmt::format("{} bed contacts ended pinned", k.pinned));
-    if (c.min_y_d) rec.at_least("min_y_d", min_y / d, *c.min_y_d);
+    if (c.min_y_d) rec.at_least("min_y_d", o.min_y / d, *c.min_y_d);
     if (c.total_momentum_tolerance)
-        rec.at_most("total_momentum_drift", max_momentum_drift, *c.total_momentum_tolerance);
+        rec.at_most("total_momentum_drift", o.max_momentum_drift, *c.total_momentum_tolerance);
+}
+
+}  // namespace
+
+std::vector<CheckResult> run_hard_case(const HardCase& c, bool long_version) {
+    const std::uint64_t steps = long_version ? c.long_steps : c.short_steps;
+    if (c.expect_error) return expected_error_checks(c, steps);
+    const Scene scene = scene_for(load_scene_file(c.scene_path, c.set), steps);
+    std::optional<Prerun> prerun;
+    const Scene eff = resolve_scene(scene, prerun);
+    const std::size_t n = eff.mode == Mode::group ? std::size_t(*eff.particles.count) : 1;
+    Engine e(eff, StreamDomain::particle, n, eff.domain.length.value_or(0.0));
+    try {
+        start_particles(eff, prerun ? &*prerun : nullptr, e);  // as `run` starts
+    } catch (const InputError& err) {
+        throw InputError(fmt::format("{}: {}", c.scene_path, err.what()));
+    }
+    const Observed o = run_steps(e, c, n, steps);
+    Recorder rec{c, {}};
+    rec.out.push_back({c.name, "runs_to_completion", double(o.done), o.failure, double(steps), "",
+                       o.failure.empty() && o.done == steps, o.failure});
+    rec.at_most("no_nan_inf", double(e.nan_count() + o.non_finite), 0.0);
+    rec.at_most("n_constant", std::abs(double(e.state().size()) - double(n)), 0.0,
+                fmt::format("N = {}", n));
+    const double d = eff.sediment.diameter;
+    rec.at_most("max_overlap_d", residual_overlap(e, eff, n) / d, c.overlap_tolerance_d,
+                to_string(eff.numerics.collision_timing) + " contact timing");
+    const auto& k = e.contacts().counters();
+    rec.at_most("max_momentum_error", k.max_momentum_error, c.momentum_tolerance,
+                fmt::format("{} collisions", k.particle_collisions));
+    rec.at_most("energy_gains", double(k.energy_gains), 0.0,
+                fmt::format("largest relative gain {:.3g}", k.max_relative_energy_gain));
+    rec.at_most("max_speed_m_s", o.max_speed, c.max_speed, "bounded energy");
+    record_case_checks(rec, c, e, o, d);
     return rec.out;
 }
 

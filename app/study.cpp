@@ -202,6 +202,9 @@ std::vector<std::unique_ptr<Point>> make_points(const StudyConfig& cfg, const Sc
 
 // Counts finished jobs and reports the fraction done.
 struct Progress {
+    Progress(double total, const std::function<void(double)>& callback)
+        : total_work(total), report(callback) {}
+
     double total_work;
     const std::function<void(double)>& report;
     std::atomic<std::size_t> done{0};

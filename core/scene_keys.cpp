@@ -38,7 +38,7 @@ std::vector<SceneKey> top_and_material_keys() {
          .range = positive(),
          .unit = "m²/s",
          .meaning = "kinematic viscosity ν",
-         .source = "the paper gives none: water at about 20 °C",
+         .source = "water at about 20 °C (the paper gives none)",
          .assumption = true},
         {.path = "sediment.diameter",
          .field = BEDLOAD_FIELD(sediment.diameter),
@@ -167,7 +167,7 @@ std::vector<SceneKey> bed_keys() {
          .meaning = "α_max of the `uniform` model"},
         {.path = "bed.alpha_sequence_deg",
          .field = BEDLOAD_FIELD(bed.alpha_sequence_deg),
-         .range = open(-90.0, 90.0),
+         .range = open_interval(-90.0, 90.0),
          .unit = "degree",
          .meaning = "the angles of the `sequence` model, used in turn (cycled) at successive bed "
                     "contacts",

@@ -56,7 +56,7 @@ constexpr Range open_closed(double lo, double hi) {
 constexpr Range closed_open(double lo, double hi) {
     return {lo, hi, false, true};
 }
-constexpr Range open(double lo, double hi) {
+constexpr Range open_interval(double lo, double hi) {
     return {lo, hi, true, true};
 }
 

@@ -417,6 +417,7 @@ TEST(SceneOverride, MalformedAssignments) {
     EXPECT_NE(load_error(base, {"run.seed"}).find("expected key.path=value"), std::string::npos);
     EXPECT_NE(load_error(base, {"=3"}).find("expected key.path=value"), std::string::npos);
     EXPECT_NE(load_error(base, {"run..seed=3"}).find("empty key in the path"), std::string::npos);
+    EXPECT_NE(load_error(base, {"run.=3"}).find("empty key in the path"), std::string::npos);
     EXPECT_NE(load_error(base, {"scene.name=x"}).find("'scene' is not a section"),
               std::string::npos);
     EXPECT_NE(load_error(base, {"effects=[drag"}).find("--set effects: YAML syntax error"),
