@@ -139,7 +139,7 @@ class StrictMap {
     std::string word(const std::string& key, const std::string& fallback,
                      const std::vector<std::string>& allowed);
 
-    // Rejects the first key that was not asked for.
+    // Rejects the first key that no reader asked for.
     void finish() const;
 
     // A checked number or integer at `node` (a value of `key` or an item of its list).
