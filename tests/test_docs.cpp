@@ -23,7 +23,7 @@ std::string doc() {
     return test::read_text((test::kSource / "docs" / "scene.md").string());
 }
 
-// Dotted key paths of an emitted scene; list items of mappings become `path[]`.
+// Dotted key paths of an emitted scene's values; list items of mappings become `path[]`.
 void flatten(const YAML::Node& n, const std::string& path, std::set<std::string>& out) {
     if (n.IsMap()) {
         for (const auto& kv : n)
@@ -68,10 +68,8 @@ TEST(SceneDoc, EveryKeyIsInTheEffectiveScene) {
                                    "particles.initial[].u", "particles.initial[].v"};
     for (const SceneKey& key : scene_keys()) declared.insert(std::string(key.path));
     for (const auto& key : declared) EXPECT_TRUE(emitted.count(key)) << key << " is not emitted";
-    for (const auto& key : emitted) {
-        const bool section = key.find('.') == std::string::npos && !declared.count(key);
-        EXPECT_TRUE(declared.count(key) || section) << key << " is emitted but not declared";
-    }
+    for (const auto& key : emitted)
+        EXPECT_TRUE(declared.count(key)) << key << " is emitted but not declared";
 }
 
 TEST(SceneKeys, PathsAreUniqueAndSectionsContiguous) {
