@@ -1,5 +1,5 @@
 // The scene: strict YAML loading, `--set` overrides, and the effective scene's
-// round trip load(emit(s)) == s (spec 4, "Scene YAML"; issue 2, "Bad input").
+// round trip load(emit(s)) == s, and the first line of each error a user sees.
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
@@ -417,6 +417,7 @@ TEST(SceneOverride, MalformedAssignments) {
     EXPECT_NE(load_error(base, {"run.seed"}).find("expected key.path=value"), std::string::npos);
     EXPECT_NE(load_error(base, {"=3"}).find("expected key.path=value"), std::string::npos);
     EXPECT_NE(load_error(base, {"run..seed=3"}).find("empty key in the path"), std::string::npos);
+    EXPECT_NE(load_error(base, {"run.=3"}).find("empty key in the path"), std::string::npos);
     EXPECT_NE(load_error(base, {"scene.name=x"}).find("'scene' is not a section"),
               std::string::npos);
     EXPECT_NE(load_error(base, {"effects=[drag"}).find("--set effects: YAML syntax error"),
