@@ -67,6 +67,26 @@ set_tests_properties(ArchCompare.BuildOtherCli PROPERTIES
 gtest_discover_tests(bedload_arch_tests DISCOVERY_TIMEOUT 60
   PROPERTIES FIXTURES_REQUIRED other_arch_cli TIMEOUT 300 LABELS slow)
 
+# The reference runs (tests/reference/): the portable CLI's eight runs hold the same datasets
+# and attributes as when their digests were made; with another seed they must not.
+if(BEDLOAD_ARCH STREQUAL "portable")
+  set(_portable_cli $<TARGET_FILE:bedload>)
+else()
+  set(_portable_cli ${BEDLOAD_COMPARE_BUILD_DIR}/bin/bedload)
+endif()
+add_test(NAME ReferenceRuns.TheSameAsTheirDigests
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/reference/check-runs ${_portable_cli})
+add_test(NAME ReferenceRuns.AnotherSeedDiffers
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/reference/check-runs ${_portable_cli})
+set_tests_properties(ReferenceRuns.AnotherSeedDiffers PROPERTIES
+  ENVIRONMENT "CHECK_RUNS_EXTRA=--set run.seed=7" WILL_FAIL TRUE)
+set_tests_properties(ReferenceRuns.TheSameAsTheirDigests ReferenceRuns.AnotherSeedDiffers
+  PROPERTIES TIMEOUT 600 LABELS slow)
+if(NOT BEDLOAD_ARCH STREQUAL "portable")
+  set_tests_properties(ReferenceRuns.TheSameAsTheirDigests ReferenceRuns.AnotherSeedDiffers
+    PROPERTIES FIXTURES_REQUIRED other_arch_cli)
+endif()
+
 # The vector loops' generated code (tests/check_vector_code.sh): the kernels call libmvec.
 add_test(NAME GeneratedCode.VectorLoopsStayVector
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_vector_code.sh
