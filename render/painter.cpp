@@ -43,12 +43,7 @@ int Painter::segments(double device_radius) {
 }
 
 void Painter::rect(const Rect& r, Rgba c) {
-    Batch& b = solid(c);
-    const double k = scale_;
-    const auto v0 = vertex(r.x0 * k, r.y0 * k, c), v1 = vertex(r.x1 * k, r.y0 * k, c);
-    const auto v2 = vertex(r.x1 * k, r.y1 * k, c), v3 = vertex(r.x0 * k, r.y1 * k, c);
-    list_.indices.insert(list_.indices.end(), {v0, v1, v2, v0, v2, v3});
-    b.count += 6;
+    gradient(r, c, c);
 }
 
 void Painter::gradient(const Rect& r, Rgba left, Rgba right) {

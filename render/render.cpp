@@ -185,6 +185,21 @@ void Renderer::add_collisions(Snapshot& snap, double t0, double t1, double fade_
     }
 }
 
+// The centres before frame `newest` (at most settings_.trails of them), oldest first,
+// unwrapped step by step so that a trail crossing x = L stays continuous.
+void Renderer::add_trail(ParticleView& pv, const FrameBlock& b, std::size_t k, std::size_t newest,
+                         double L) const {
+    double prev = pv.x;
+    for (std::size_t j = newest; j-- > 0 && newest - j <= std::size_t(settings_.trails);) {
+        if (!b.holds(j)) break;
+        double x = b.x[b.at(j, k)];
+        if (L > 0) x += L * std::nearbyint((prev - x) / L);
+        pv.trail.emplace_back(x, b.y[b.at(j, k)]);
+        prev = x;
+    }
+    std::reverse(pv.trail.begin(), pv.trail.end());
+}
+
 Snapshot Renderer::stored_snapshot(std::size_t f, const FrameBlock& b, const std::string& letter) {
     Snapshot snap;
     snap.t = data_.times()[f];
@@ -196,16 +211,7 @@ Snapshot Renderer::stored_snapshot(std::size_t f, const FrameBlock& b, const std
         const std::size_t i = b.at(f, k);
         pv.x = b.x[i], pv.y = b.y[i], pv.u = b.u[i], pv.v = b.v[i];
         if (!std::isfinite(pv.x) || !std::isfinite(pv.y)) continue;
-        // Past centres, unwrapped step by step so that a trail crossing x = L stays continuous.
-        double prev = pv.x;
-        for (std::size_t j = f; j-- > 0 && f - j <= std::size_t(settings_.trails);) {
-            if (!b.holds(j)) break;
-            double x = b.x[b.at(j, k)];
-            if (L > 0) x += L * std::nearbyint((prev - x) / L);
-            pv.trail.emplace_back(x, b.y[b.at(j, k)]);
-            prev = x;
-        }
-        std::reverse(pv.trail.begin(), pv.trail.end());
+        add_trail(pv, b, k, f, L);
         snap.particles.push_back(std::move(pv));
     }
     add_collisions(snap, snap.t - settings_.event_window, snap.t + settings_.event_window, 0, 0);
@@ -236,15 +242,7 @@ Snapshot Renderer::interpolated_snapshot(double t, const FrameBlock& b) {
             if (L > 0) pv.x -= L * std::floor(pv.x / L);
         }
         if (!std::isfinite(pv.x) || !std::isfinite(pv.y)) continue;
-        double prev = pv.x;
-        for (std::size_t j = f + 1; j-- > 0 && f + 1 - j <= std::size_t(settings_.trails);) {
-            if (!b.holds(j)) break;
-            double x = b.x[b.at(j, k)];
-            if (L > 0) x += L * std::nearbyint((prev - x) / L);
-            pv.trail.emplace_back(x, b.y[b.at(j, k)]);
-            prev = x;
-        }
-        std::reverse(pv.trail.begin(), pv.trail.end());
+        add_trail(pv, b, k, f + 1, L);
         snap.particles.push_back(std::move(pv));
     }
     // A collision flashes when it happens and fades over a few video frames.

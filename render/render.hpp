@@ -58,6 +58,8 @@ class Renderer {
 
     Snapshot stored_snapshot(std::size_t frame, const FrameBlock& block, const std::string& letter);
     Snapshot interpolated_snapshot(double t, const FrameBlock& block);
+    void add_trail(ParticleView& pv, const FrameBlock& b, std::size_t k, std::size_t newest,
+                   double L) const;
 
     int supersample() const { return ss_; }
     int png_dpi() const { return opt_publication_ ? kPublicationDpi : 0; }
