@@ -1,4 +1,4 @@
-// Bed rebound (eq. 4, spec 1.3): the irregular bed as a "virtual rebound plane"
+// Bed rebound (eq. 4): the irregular bed as a "virtual rebound plane"
 // of inclination alpha, and the stop criterion that ends a saltation.
 #pragma once
 #include <cstdint>
@@ -39,7 +39,7 @@ inline double virtual_rebound_angle(const Vec2& normal) {
     return std::atan2(-normal.x(), normal.y());
 }
 
-// Saltation stops when the outgoing vertical speed cannot climb a protrusion (spec 1.3).
+// Saltation stops when the outgoing vertical speed cannot climb a protrusion.
 inline bool saltation_stops(const Vec2& v_out, double stop_speed) {
     return v_out.y() < stop_speed;
 }

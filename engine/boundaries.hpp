@@ -1,4 +1,4 @@
-// Boundaries (spec 1.5): periodic x of length L, by minimum image.
+// Boundaries: periodic x of length L, by minimum image.
 #pragma once
 #include <cmath>
 

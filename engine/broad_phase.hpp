@@ -257,8 +257,8 @@ class BroadPhase {
     static constexpr std::size_t kSortedRun = 16;
 
     // Whether keys[k - 1] < keys[k] < ... < keys[k + kSortedRun - 1], in one vector test.
-    // (GCC 12 vectorises an int | reduction here, not a bool & one: until session 8 this
-    // ran as 16 scalar compares.)
+    // (GCC 12 vectorises an int | reduction here, not a bool & one, which runs as 16
+    // scalar compares.)
     bool run_in_order(std::size_t k) const {
         const double* __restrict key = keys_.data() + k;
         int out_of_order = 0;

@@ -1,4 +1,4 @@
-// Particle-particle collisions (eqs. 5-10, spec 1.4) between equal spheres
+// Particle-particle collisions (eqs. 5-10) between equal spheres
 // colliding as disks of diameter d.
 #pragma once
 #include "engine/segment.hpp"
@@ -13,7 +13,7 @@ struct CollisionParams {
 
 struct PairResponse {
     Vec2 v1, v2;            // outgoing velocities
-    bool elastic_fallback;  // f_p was replaced by 1
+    bool elastic_fallback;  // f_p replaced by 1
 };
 
 // Eq. 10 in vector form, for equal masses: the centre-of-mass velocity is kept; the
@@ -31,7 +31,7 @@ inline PairResponse collide(const CollisionParams& p, const Vec2& v1, const Vec2
     return {centre + 0.5 * out, centre - 0.5 * out, fallback};
 }
 
-// Approaching: the relative velocity points into the contact (spec 1.4).
+// Approaching: the relative velocity points into the contact.
 inline bool approaching(const Vec2& v1, const Vec2& v2, const Vec2& normal) {
     return (v1 - v2).dot(normal) < 0.0;
 }

@@ -1,4 +1,4 @@
-// Forces (eqs. 1-3, spec 1.2), divided through by the particle's virtual mass
+// Forces (eqs. 1-3), divided through by the particle's virtual mass
 // rho (s + C_M) A3 d^3. Each effect is a compile-time switch: a kernel built
 // without an effect contains none of its arithmetic.
 #pragma once

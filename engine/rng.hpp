@@ -1,4 +1,4 @@
-// Counter-based random streams (spec §4): every draw is a pure function of
+// Counter-based random streams: every draw is a pure function of
 // (seed, stream domain, particle id, draw index), so results do not depend on
 // the order particles are visited or on the thread count.
 #pragma once

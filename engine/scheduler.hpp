@@ -1,39 +1,39 @@
 // The contact scheduler: after the integrator has moved every particle along its
-// chord, bed contacts (eq. 4) and pair collisions (eq. 10) are processed in the
-// order of their step fraction r_c, as spec 1.4 defines for each timing mode:
+// chord, bed contacts (eq. 4) and pair collisions (eq. 10) are processed in the order
+// of their step fraction r_c, in each timing mode's way:
 //  - paper:   pairs that overlap at the end of the step (eq. 5), each at most once a step;
-//  - ordered: every contact along the chords, several per particle, with a bounded budget.
-// How particles move between contacts is in segment.hpp, what a contact does in
-// bed_rebound.hpp and collisions.hpp, and who can touch whom in broad_phase.hpp.
-// Where the contacts run is an optimisation that never changes a bit: after the whole
-// pass as one lane, in lanes on several threads, or at large N in tiles fused into the
-// integrator's pass (after_chunk).
+//  - ordered: every contact along the chords, several per particle, with a bounded budget;
+//  - dense:   the same along the integrated paths through both ends of the step.
+// The class orchestrates; each stage of the pipeline is a file of its own:
+//   contact_queue.*   the candidates, their order, the versions of the particles' paths
+//   contact_laws.cpp  what a contact is and does: bed contact and pair contact
+//   pair_sweep.*      the pair candidates before any contact, along the broad phase
+//   contact_lanes.cpp the contacts in lanes on several threads, and their undo
+//   contact_tiles.*   the contacts in tiles fused into the integrator's pass
+//   scheduler.cpp     the step: relaunches, bed candidates, the time-ordered loop, the end
+// How particles move between contacts is in segment.hpp, what a contact does to the
+// velocities in bed_rebound.hpp and collisions.hpp, and who can touch whom in
+// broad_phase.hpp. Where the contacts run (one lane, lanes, tiles) never changes a bit.
 #pragma once
 #include <algorithm>
 #include <cstdint>
 #include <vector>
 
+#include "core/physics.hpp"
 #include "engine/bed_rebound.hpp"
 #include "engine/boundaries.hpp"
 #include "engine/broad_phase.hpp"
 #include "engine/collisions.hpp"
+#include "engine/contact_options.hpp"
+#include "engine/contact_queue.hpp"
+#include "engine/contact_tiles.hpp"
 #include "engine/events.hpp"
 #include "engine/integrator.hpp"
 #include "engine/pair_set.hpp"
-#include "core/physics.hpp"
+#include "engine/pair_sweep.hpp"
 #include "engine/state.hpp"
 
 namespace bedload {
-
-struct ContactCounters {
-    std::uint64_t bed_impacts = 0, particle_collisions = 0, stops = 0, relaunches = 0;
-    std::uint64_t elastic_fallbacks = 0, relaunch_waits = 0, pinned = 0;
-    std::uint64_t energy_gains = 0;   // collisions whose kinetic energy rose beyond rounding
-    double max_overlap = 0.0;         // [m], measured at the start of every step
-    double max_momentum_error = 0.0;  // max |d(p1+p2)| / (|p1| + |p2|)
-    double max_relative_energy_gain = 0.0;
-    std::uint64_t max_events_in_step = 0;
-};
 
 class ContactScheduler {
   public:
@@ -46,10 +46,13 @@ class ContactScheduler {
     void reserve(std::size_t n);
     // The integrator, needed by dense timing to integrate the motion after a contact.
     void set_dynamics(const Dynamics& dynamics) { dynamics_ = &dynamics; }
+    // The optimisations' switches (tests and benchmarks); the same run with any of them.
+    void set_options(const ContactOptions& options) { options_ = options; }
+    const ContactOptions& options() const { return options_; }
 
     // Start of a step [t, t + dt]: empties the step's working sets, sorts the broad phase,
-    // relaunches resting particles (spec 1.6 step 5) and, at large N, cuts the sorted order
-    // into tiles whose contacts run during the integrator's pass.
+    // relaunches resting particles (the flow chart's step 5) and, at large N, cuts the
+    // sorted order into tiles whose contacts run during the integrator's pass.
     void begin_step(ParticleArrays& s, double t, double dt, std::vector<Event>& events);
 
     // After the integrator, for the particles [first, last) (the engine's pass over each
@@ -59,13 +62,10 @@ class ContactScheduler {
     // paths resolve() builds first.
     double find_bed_candidates(ParticleArrays& s, std::size_t first, std::size_t last);
 
-    // Tile fusion (N >= kFuseMin): each tile's contacts run as soon as the integrator's
-    // pass has moved all of the tile's particles, while their lines are still in cache,
-    // instead of after the whole pass in time order across the domain (at 10^6 a
-    // contact's two dozen lines were each a miss to memory). The tiles are lanes, run one
-    // after another in each thread's part of the pass: resolve() checks that they stayed
-    // apart, as it checks the lanes, and undoes them and runs the step's contacts after the
-    // pass if not. Bitwise the same either way, on any thread count.
+    // Tile fusion (contact_tiles.cpp): each tile's contacts run as soon as the
+    // integrator's pass has moved all of the tile's particles, while their lines are still
+    // in cache. resolve() checks that the tiles stayed apart, and undoes them and runs the
+    // step's contacts after the pass if not.
     bool fusing() const { return tiles_.active && !tiles_.failed(); }
     // After the calling thread's pass over the chunk ending at slot `last`, whose largest
     // excursion was `excursion`: runs its tiles now ready.
@@ -87,7 +87,7 @@ class ContactScheduler {
     void add_bed_seconds(double seconds) { bed_seconds_ += seconds; }
 
     // A particle above the contact level at the end of the step has left its patch of
-    // bed (spec 1.3); for the particles [first, last), in the engine's end-of-step pass.
+    // bed; for the particles [first, last), in the engine's end-of-step pass.
     void leave_patches(ParticleArrays& s, std::size_t first, std::size_t last) const;
 
     // The x order of the last step's start, and the storage moved into it.
@@ -95,190 +95,25 @@ class ContactScheduler {
     void storage_sorted() { broad_.renumber(); }
 
     const ContactCounters& counters() const { return counters_; }
-    // Whether the pair sweep takes its dense chunks by offset (default) or, like its dilute
-    // ones, one place at a time: the same pairs either way (Ratios/sweep_by_offset).
-    void set_sweep_by_offset(bool on) { sweep_by_offset_ = on; }
-    // How many chunks of places the pair sweep took by offset (dense chunks), and how many
-    // places it then swept one partner at a time past the vector passes (for the tests).
-    std::uint64_t chunks_swept_by_offset() const;
-    std::uint64_t places_swept_past_offsets() const;
+    ContactCounters& counters() { return counters_; }
+    // How often the optimisations ran, and were undone (tests and benchmarks).
+    ContactDiagnostics diagnostics() const;
     // Wall time spent on bed contacts and on pair contacts (broad phase included).
     double bed_seconds() const { return bed_seconds_; }
     double pair_seconds() const { return pair_seconds_; }
-    ContactCounters& counters() { return counters_; }
-    // Steps whose contacts ran in several lanes at once, and those of them undone and run
-    // again as one lane because a lane met another's particle (a diagnostic).
-    std::uint64_t lane_steps() const { return lane_steps_; }
-    std::uint64_t lane_fallbacks() const { return lane_fallbacks_; }
-    // Tests: make every multi-lane step fall back, to check that the undo is exact.
-    void force_lane_fallback(bool on) { force_lane_fallback_ = on; }
-    // Steps whose contacts ran fused into the pass, and those undone and run again after it.
-    std::uint64_t fused_steps() const { return fused_steps_; }
-    std::uint64_t fused_fallbacks() const { return fused_fallbacks_; }
-    // Tests and benchmarks: tile fusion on or off, and the places a tile aims at.
-    void set_fusion(bool on) { fusion_enabled_ = on; }
-    void set_tile_places(std::size_t places, std::size_t fuse_min) {
-        tile_places_ = places, fuse_min_ = fuse_min;
-    }
-    // Tiles of 2048 to 16384 places gave Ratios/scaling_1e6_to_1e4 1.33, 1.34, 1.38 and 1.39
-    // (2048, 4096, 8192, 16384; 4 to 7 runs each). At 10^5 the step's arrays fit the L3
-    // cache and fusion gained nothing (one thread over the bare kernel, 3 alternations:
-    // 0.385 fused, 0.396 not).
-    static constexpr std::size_t kTilePlaces = 4096;
-    static constexpr std::size_t kFuseMin = 262144;
 
   private:
-    // Partners sought by offset in vector passes (sweep_by_offset), at most this many
-    // places ahead of each place; farther ones one place at a time.
-    static constexpr std::size_t kSweepOffsets = 16;
-    // Per thread, one chunk of places or particles: the sweep's reach and the places (or
-    // particles) that a branch-free first pass picked out for the scalar work.
-    struct Scratch {
-        std::vector<double> reach_hi;
-        std::vector<std::uint32_t> picked;
-        // What a pair test reads of the places [first, first + width + kSweepOffsets), in
-        // place order: the vector passes read them without gathers.
-        std::vector<double> place_x_end, place_y, place_y_end;
-        std::vector<std::uint8_t> place_live, near;
-        void size_for_chunks() {
-            reach_hi.resize(kChunk);
-            picked.resize(kChunk);
-            for (auto* a : {&place_x_end, &place_y, &place_y_end})
-                a->resize(kChunk + kSweepOffsets);
-            place_live.resize(kChunk + kSweepOffsets);
-            near.resize(kChunk + 8);  // whole words of flags (sweep_by_offset)
-        }
-        // The largest x_start - x_end among the chords of this thread's chunks this step:
-        // how far upstream a chord may start a partner's range (the sweep's reach).
-        double upstream = 0.0;
-        std::uint64_t chunks_by_offset = 0, places_past_offsets = 0;  // sweep_by_offset
-    };
-    struct Candidate {
-        double r;
-        std::uint8_t kind;                 // 0 bed, 1 pair
-        std::uint32_t i, j;                // slots
-        std::uint32_t number_i, number_j;  // the particles' numbers (ids): the order of ties
-        std::uint32_t version_i, version_j;
-        BedContact bed;  // ordered through its HeapKey
-    };
-    // The path of a particle whose motion this step is no longer its chord (after a
-    // contact, or always in dense timing). Untouched particles have no record: their
-    // path is the chord between the state arrays' start and end, built on demand.
-    struct Path {
-        Segment seg;
-        double lo, hi;              // x hull of everything swept this step
-        std::uint32_t version = 0;  // bumped at every contact, to drop stale candidates
-        std::uint32_t bed_contacts = 0;
-    };
-
-    // The order (r, kind, number_i, number_j) of candidates, as a small key into a lane's
-    // pool. Ties (contacts at the same r, such as overlaps at r = 0) go by the particles'
-    // numbers, not their slots, so that a sort of the storage changes nothing.
-    struct HeapKey {
-        double r;
-        std::uint32_t i, j;  // slots, for prefetching
-        std::uint32_t number_i, number_j;
-        std::uint32_t slot;  // index into the lane's pool
-        std::uint8_t kind;
-        bool operator>(const HeapKey& o) const {
-            if (r != o.r) return r > o.r;
-            if (kind != o.kind) return kind > o.kind;
-            if (number_i != o.number_i) return number_i > o.number_i;
-            return number_j > o.number_j;
-        }
-    };
-    static HeapKey key_of(const Candidate& c, std::uint32_t slot) {
-        return HeapKey{c.r, c.i, c.j, c.number_i, c.number_j, slot, c.kind};
-    }
-    // What particle i was before the contacts of this step changed it (a lane's undo).
-    struct Saved {
-        std::uint32_t i;
-        std::uint8_t resting, patch_active;
-        ContactFields contact;
-    };
-    // The end state that a fused tile's record replaced (write_back_records), for the undo.
-    struct EndState {
-        double x, y, u, v;
-    };
-    // The contacts of one stretch of the sorted x order, processed in time order. With
-    // several threads the domain is cut into lanes at gaps no contact can cross this step,
-    // and the lanes run at once; a lane that meets a particle of another lane flags a
-    // conflict, and the step's contacts are then undone and processed again as one lane.
-    // Without a conflict the lanes' contacts are those of one lane over the whole domain,
-    // and their events are merged back into that one order: the result is bitwise the same
-    // on any thread count.
-    struct Lane {
-        std::vector<Path> paths;
-        std::vector<std::uint32_t> touched;  // particles with a record, in creation order
-        // Candidates: those found before any contact sorted once (so the next ones are
-        // known and their particles prefetched), those found after a contact in a
-        // min-heap; the next contact is the smaller of the two heads.
-        std::vector<Candidate> pool;
-        std::vector<HeapKey> initial, heap;
-        std::vector<HeapKey> sorted;            // sort_initial's scratch
-        std::vector<std::size_t> bucket_start;  // sort_initial's scratch
-        std::size_t initial_next = 0;
-        PairSet paper_done;            // the pairs collided this step (paper timing)
-        std::vector<Candidate> found;  // scratch of schedule_particle
-        std::vector<Event> events;
-        std::vector<HeapKey> event_keys;  // the candidate each event came from
-        std::vector<Saved> saved;
-        std::vector<EndState> saved_end;        // touched[k]'s, for the records written back
-        std::vector<std::uint32_t> run_starts;  // tiles: where each tile's events begin
-        double overlap = 0.0;                   // tiles: the sweep's largest start overlap
-        ContactCounters counters;               // this step's, added to the scheduler's at the end
-        double max_excursion = 0.0;  // the largest of its paths' excursions in x, either way
-        double max_upstream = 0.0;   // the farthest one of them reaches behind its start x
-        std::uint64_t processed = 0;
-        std::uint32_t first_place = 0, last_place = 0;  // sorted places [first, last), circular
-        bool conflict = false;
-
-        void reserve(std::size_t records, std::size_t contacts);
-        void clear();
-        void sort_initial();
-        void emit(const Event& ev, const HeapKey& from) {  // an event, and its place in order
-            events.push_back(ev);
-            event_keys.push_back(from);
-        }
-        bool pop(HeapKey& next);  // the next candidate, false when none is left
-    };
-    // A record's code in path_of_: its lane above kLaneShift, its index in the lane below.
+    // ---- Paths (scheduler.cpp): a record's code in path_of_ is its lane above
+    // kLaneShift, its index in the lane below; -1 is the chord.
     static constexpr int kLaneShift = 26;
     static constexpr std::int32_t kIndexMask = (std::int32_t(1) << kLaneShift) - 1;
     const Path& record(std::int32_t code) const {
         return lanes_[std::size_t(code >> kLaneShift)].paths[std::size_t(code & kIndexMask)];
     }
-
-    // Tile fusion's state for the step: tile t is the sorted places [cuts[t], cuts[t + 1])
-    // (the last wraps around to cuts[0]), its particles in the slots [begin[t], ready[t]).
-    // A tile whose slots lie in one thread's part of the pass is that thread's, and runs in
-    // its lane once the thread's pass has reached ready[t]; the others, on the seams
-    // between the threads' parts, run in lane 0 after the pass.
-    struct Tiles {
-        std::vector<std::uint32_t> cuts, begin, ready, owner;
-        // Each thread's tiles by readiness, thread after thread, then the seam tiles:
-        // thread t's are run_order[group[t], group[t + 1]).
-        std::vector<std::uint32_t> run_order;
-        std::vector<std::size_t> group;
-        struct Thread {
-            // Its pass's bed candidates (found_[thread]) listed per tile: heads and links.
-            std::vector<std::uint32_t> bed_head, bed_tail, bed_link;
-            std::vector<Candidate> found;  // a tile's pair candidates
-            std::size_t next = 0, bucketed = 0;
-            double seen = 0;     // the largest excursion of its pass so far
-            double seconds = 0;  // spent in its tiles
-            bool failed = false;
-        };
-        std::vector<Thread> threads;
-        double bound = 0;  // the excursions assumed
-        bool active = false;
-        bool failed() const {
-            for (const Thread& t : threads)
-                if (t.failed) return true;
-            return false;
-        }
-    };
-    Segment chord(const ParticleArrays& s, std::uint32_t i) const;
+    Segment chord(const ParticleArrays& s, std::uint32_t i) const {
+        return Segment::chord(Vec2(s.x[i], s.y[i]), Vec2(s.x_end[i], s.y_end[i]),
+                              Vec2(s.u[i], s.v[i]), Vec2(s.u_end[i], s.v_end[i]));
+    }
     Segment path(const ParticleArrays& s, std::uint32_t i) const {
         const std::int32_t p = path_of_[i];
         return p < 0 ? chord(s, i) : record(p).seg;
@@ -302,31 +137,102 @@ class ContactScheduler {
         return p < 0 ? std::max(s.x[i], s.x_end[i]) : record(p).hi;
     }
     // The record of particle i in lane L, created from its chord on first use.
-    Path& touch(Lane& L, const ParticleArrays& s, std::uint32_t i);
+    Path& touch(ContactLane& L, const ParticleArrays& s, std::uint32_t i);
     // Replaces particle i's path from fraction r on; grows its hull and bumps its version.
-    void replace_path(Lane& L, ParticleArrays& s, std::uint32_t i, const Segment& seg);
-    void save(Lane& L, const ParticleArrays& s, std::uint32_t i);
+    void replace_path(ContactLane& L, ParticleArrays& s, std::uint32_t i, const Segment& seg);
+    // Before its first contact of the step a particle has no record (paper and ordered
+    // timing), so that is when its fields are saved; one lane is never undone.
+    void save(ContactLane& L, const ParticleArrays& s, std::uint32_t i) const {
+        if (!undoable_ || path_of_[i] >= 0) return;
+        L.saved.push_back(Saved{i, s.resting[i], s.patch_active[i], s.contact[i]});
+    }
+    // The end states of lane L's records from `first` on, written into the end arrays
+    // (which finish_step makes the state). A fused tile keeps its records (the cuts are
+    // checked on them) and the states they replaced (for the undo); the step's end drops
+    // them.
+    void write_back_records(ContactLane& L, ParticleArrays& s, std::size_t first,
+                            bool keep_records);
 
-    void schedule_particle(Lane& L, ParticleArrays& s, std::uint32_t i);
-    void schedule_bed(ParticleArrays& s, std::uint32_t i, std::vector<Candidate>& out);
-    void schedule_pair(const ParticleArrays& s, const PairSet& paper_done, std::uint32_t i,
-                       std::uint32_t j, std::vector<Candidate>& out) const;
-    void push(Lane& L, const Candidate& c);
-    // The path after a contact at fraction r: straight, or integrated in dense timing.
-    Segment restart(const ParticleArrays& s, std::uint32_t i, double r, const Vec2& p,
-                    const Vec2& vel);
-    void apply_bed(Lane& L, ParticleArrays& s, const Candidate& c, const HeapKey& key);
-    void apply_pair(Lane& L, ParticleArrays& s, const Candidate& c, const HeapKey& key);
-    // The contacts of lane L in time order.
-    void run_lane(Lane& L, ParticleArrays& s);
+    // ---- The step (scheduler.cpp)
+    // The working sets of a step emptied, and sized for n particles (begin_step).
+    void clear_step(std::size_t n);
+    // Relaunches the resting particles with the pick-up velocity, unless that would overlap.
+    void relaunch(ParticleArrays& s, double t, std::vector<Event>& events);
+    // Dense timing: every path integrated through both ends of the step, then the bed
+    // candidates and the excursion.
+    void build_dense_paths(ParticleArrays& s);
+    void prepare_dense(ParticleArrays& s);
+    // The contacts after the whole pass: in lanes on several threads, else as one lane.
+    void run_contacts(ParticleArrays& s, std::vector<Event>& events);
+    // The contacts of lane L in time order; the candidates after each one.
+    void run_lane(ContactLane& L, ParticleArrays& s);
+    void schedule_particle(ContactLane& L, ParticleArrays& s, std::uint32_t i);
+    void prefetch_ahead(const ContactLane& L, const ParticleArrays& s) const;
     void prefetch_neighbours(const ParticleArrays& s, std::uint32_t i) const;
     // numerics.max_contacts_per_particle times n, for the whole step; throws past it.
     std::uint64_t contact_budget(std::size_t n) const;
     void check_contact_budget(std::uint64_t processed, std::size_t n) const;
-    bool in_lane(const Lane& L, std::uint32_t place) const {
-        return L.first_place <= L.last_place ? place >= L.first_place && place < L.last_place
-                                             : place >= L.first_place || place < L.last_place;
+    void finish_step(ParticleArrays& s);
+
+    // ---- The contact laws (contact_laws.cpp): each kind's candidate test and response.
+    void schedule_bed(ParticleArrays& s, std::uint32_t i, std::vector<Candidate>& out);
+    void schedule_pair(const ParticleArrays& s, const PairSet& paper_done, std::uint32_t i,
+                       std::uint32_t j, std::vector<Candidate>& out) const;
+    // The response to candidate c, by its kind (false: stale, or no longer a contact).
+    bool apply(ContactLane& L, ParticleArrays& s, const Candidate& c, const ContactKey& key);
+    void apply_bed(ContactLane& L, ParticleArrays& s, const Candidate& c, const ContactKey& key);
+    void apply_pair(ContactLane& L, ParticleArrays& s, const Candidate& c, const ContactKey& key);
+    // The collision's event with its checks, and its counts in the lane.
+    Event collision_event(ContactLane& L, const Candidate& c, const Vec2& pi, const Vec2& pj,
+                          const Vec2& pj_image, const Vec2& vi, const Vec2& vj,
+                          const PairResponse& out) const;
+    // The path after a contact at fraction r: straight, or integrated in dense timing.
+    Segment restart(const ParticleArrays& s, std::uint32_t i, double r, const Vec2& p,
+                    const Vec2& vel);
+    Stream stream(ParticleArrays& s, std::uint32_t i) {
+        return Stream{seed_, domain_, s.contact[i].id, &s.contact[i].draws};
     }
+
+    // ---- The pair sweep (pair_sweep.cpp): the pair candidates before any contact, one
+    // sweep over the sorted order, in parallel.
+    void find_pair_candidates(const ParticleArrays& s);
+    // That sweep over the places [first, last) (at most kChunk), for excursions up to
+    // `excursion` and chords reaching at most `upstream` behind their start, into
+    // `found`; returns the largest overlap at the start.
+    double sweep_places(const ParticleArrays& s, std::size_t first, std::size_t last,
+                        double excursion, double upstream, SweepScratch& sc,
+                        std::vector<Candidate>& found) const;
+    // The same for chords (paper and ordered timing), whose sweep reads only the keys and
+    // the end x; `visit` tests a pair of places, `closest` takes the smallest squared gap
+    // of an overlapping pair.
+    template <class Visit>
+    void sweep_chords(const ParticleArrays& s, std::size_t first, std::size_t last,
+                      double excursion, double upstream, SweepScratch& sc,
+                      std::vector<Candidate>& found, double& closest, Visit& visit) const;
+    // The dense chunks' pairs, by offset, for the places [first, first + width) whose
+    // reach ends at sc.reach_hi[k - first]; `pair(k, m, shift)` sweeps a place one partner
+    // at a time. Returns how many of the places it swept (all but the last few of the
+    // order, whose partners may be images).
+    template <class Pair>
+    std::size_t sweep_by_offset(const ParticleArrays& s, std::size_t first, std::size_t width,
+                                SweepScratch& sc, std::vector<Candidate>& found, double& closest,
+                                Pair&& pair) const;
+    // The largest x_start - x_end of the integrator's pass so far (every thread's chunks).
+    double pass_upstream() const {
+        double upstream = 0.0;
+        for (const SweepScratch& sc : scratch_) upstream = std::max(upstream, sc.upstream);
+        return upstream;
+    }
+
+    // ---- Lanes (contact_lanes.cpp): with several threads the domain is cut into lanes at
+    // gaps no contact can cross this step, and the lanes run at once; a lane that meets a
+    // particle of another lane flags a conflict, and the step's contacts are then undone
+    // and processed again as one lane. Without a conflict the lanes' contacts are those of
+    // one lane over the whole domain, and their events merge back into that one order.
+    // Whether the step's contacts run in lanes (false: one lane), and then run them.
+    bool run_in_lanes(ParticleArrays& s, double upstream);
+    // Lane L's candidates found before any contact, from every thread's list.
+    void collect_candidates(ContactLane& L);
     // Cuts the sorted order into `count` lanes at gaps that no pair spans; false if it
     // cannot find such gaps.
     bool split_lanes(const ParticleArrays& s, std::size_t count);
@@ -336,47 +242,18 @@ class ContactScheduler {
     bool stayed_apart(const ParticleArrays& s, const std::uint32_t* cuts, std::size_t count,
                       double excursion) const;
     void undo_lanes(ParticleArrays& s);
-    // Lane L's candidates found before any contact, from every thread's list.
-    void collect_candidates(Lane& L);
-    // The working sets of a step emptied, and sized for n particles (begin_step).
-    void clear_step(std::size_t n);
-    // Dense timing: the bed candidates and the excursion, once the paths are built.
-    void prepare_dense(ParticleArrays& s);
-    // The pair candidates before any contact: one sweep over the sorted order, in parallel.
-    void find_pair_candidates(const ParticleArrays& s);
-    // That sweep over the places [first, last) (at most kChunk), for excursions up to
-    // `excursion` and chords reaching at most `upstream` behind their start, into
-    // `found`; returns the largest overlap at the start.
-    double sweep_places(const ParticleArrays& s, std::size_t first, std::size_t last,
-                        double excursion, double upstream, Scratch& sc,
-                        std::vector<Candidate>& found) const;
-    // The dense chunks' pairs of sweep_places, by offset, for the places [first, first +
-    // width) whose reach ends at sc.reach_hi[k - first]; `closest` takes the smallest
-    // squared gap of an overlapping pair; `pair(k, m, shift)` sweeps a place one partner
-    // at a time. Returns how many of the places it swept (all but the last few of the
-    // order, whose partners may be images).
-    template <class Pair>
-    std::size_t sweep_by_offset(const ParticleArrays& s, std::size_t first, std::size_t width,
-                                Scratch& sc, std::vector<Candidate>& found, double& closest,
-                                Pair&& pair) const;
-    // Tile fusion: the tiles cut at begin_step (false: the step is not fused), one tile's
-    // contacts, and at resolve() the tiles' events merged into one order.
+    // The lanes' events in the one order of (r, kind, numbers), as one lane gives them.
+    void merge_lane_events(std::vector<Event>& events) const;
+
+    // ---- Tiles (contact_tiles.cpp): the tiles cut at begin_step (false: the step is not
+    // fused), one tile's contacts, and at resolve() the tiles' events merged into one order.
     bool cut_tiles(const ParticleArrays& s);
-    std::size_t tile_of(std::uint32_t place) const;
-    void run_tile(ParticleArrays& s, std::size_t tile, Lane& L, Tiles::Thread& own,
-                  Scratch& scratch);
+    void assign_tiles(std::size_t n, std::size_t threads);
+    void run_tile(ParticleArrays& s, std::size_t tile, ContactLane& L, ContactTiles::Thread& own,
+                  SweepScratch& scratch);
+    void collect_tile_bed_candidates(std::size_t tile, ContactLane& L) const;
     bool finish_tiles(ParticleArrays& s, double pass_excursion, std::vector<Event>& events);
-    // The end states of lane L's records from `first` on, written into the end arrays
-    // (which finish_step makes the state). A fused tile keeps its records (the cuts are
-    // checked on them) and the states they replaced (for the undo); the step's end drops
-    // them.
-    void write_back_records(Lane& L, ParticleArrays& s, std::size_t first, bool keep_records);
-    // The contacts after the whole pass: in lanes on several threads, else as one lane.
-    void run_contacts(ParticleArrays& s, std::vector<Event>& events);
-    void finish_step(ParticleArrays& s);
-    Stream stream(ParticleArrays& s, std::uint32_t i) {
-        return Stream{seed_, domain_, s.contact[i].id, &s.contact[i].draws};
-    }
+    void merge_tile_events(std::vector<Event>& events);
 
     const Scene& scene_;
     Physics physics_;
@@ -387,37 +264,27 @@ class ContactScheduler {
     PeriodicX periodic_;
     BroadPhase broad_;
     bool bed_on_, pairs_on_, paper_mode_, dense_mode_;
-    bool sweep_by_offset_ = true;
+    ContactOptions options_;
     const Dynamics* dynamics_ = nullptr;
     double t0_ = 0, dt_ = 0;
 
     // Per-step working arrays; their capacity is kept, so a step allocates nothing.
     std::vector<std::int32_t> path_of_;          // the record's code (record()), or -1: the chord
     std::vector<std::uint32_t> relaunch_order_;  // this step's resting particles, by number
-    std::vector<Lane> lanes_;                    // lanes_[0] alone when contacts run serially
+    std::vector<ContactLane> lanes_;             // lanes_[0] alone when contacts run serially
     std::size_t active_lanes_ = 1;
     std::vector<Rk45Piece> pieces_;  // dense timing with rk45: the paths' substeps
     double max_excursion_ = 0.0;
     // Per thread, the candidates found before any contact (collected by the lanes).
     std::vector<std::vector<Candidate>> found_;
-    std::vector<Scratch> scratch_;
-    std::uint64_t lane_steps_ = 0, lane_fallbacks_ = 0;
-    bool force_lane_fallback_ = false;
+    std::vector<SweepScratch> scratch_;
     // Whether the step's contacts may be undone (several lanes, or tiles): then a particle's
     // fields are saved before its first contact, and a lane's neighbours are checked.
     bool undoable_ = false;
     bool written_back_ = false;  // lane 0's records are in the end arrays already (tiles)
-    Tiles tiles_;
-    bool fusion_enabled_ = true;
-    std::size_t tile_places_ = kTilePlaces, fuse_min_ = kFuseMin;
+    ContactTiles tiles_;
     double last_pass_excursion_ = 0.0;  // the previous step's, for the tiles' bound
-    // The largest x_start - x_end of the integrator's pass so far (every thread's chunks).
-    double pass_upstream() const {
-        double upstream = 0.0;
-        for (const Scratch& sc : scratch_) upstream = std::max(upstream, sc.upstream);
-        return upstream;
-    }
-    std::uint64_t fused_steps_ = 0, fused_fallbacks_ = 0;
+    ContactDiagnostics diagnostics_;    // the sweep's two counts aside (in scratch_)
     ContactCounters counters_;
     double bed_seconds_ = 0, pair_seconds_ = 0;
 };

@@ -12,16 +12,12 @@
 
 #include "engine/parallel.hpp"
 #include "engine/run_file.hpp"
+#include "engine/stopwatch.hpp"
 #include "engine/turbulence.hpp"
 
 namespace bedload {
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) {
-    return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 struct StepPlan {
     std::uint64_t spin_up, block, total;
@@ -177,9 +173,9 @@ void Engine::end_of_step(bool counting) {
     for_chunks(
         n,
         [&](std::size_t first, std::size_t last) {
-            scheduler_.leave_patches(state_, first, last);  // bed (spec 1.3)
-            bad += apply_boundaries(first, last);           // periodic x (spec 1.5)
-            stats_.sample_chunk(state_, first, last);       // statistics (spec 1.6)
+            scheduler_.leave_patches(state_, first, last);  // bed patches
+            bad += apply_boundaries(first, last);           // periodic x
+            stats_.sample_chunk(state_, first, last);       // statistics
         },
         Share::balanced);
     nan_count_ += bad.load();
@@ -187,7 +183,7 @@ void Engine::end_of_step(bool counting) {
 }
 
 std::size_t Engine::apply_boundaries(std::size_t first, std::size_t last) {
-    // Periodic x (spec 1.5); returns the count of non-finite states. Almost no particle
+    // Periodic x; returns the count of non-finite states. Almost no particle
     // crosses an end in a step: a vector pass counts the crossings and the non-finite
     // states, and only a chunk with a crossing is walked again to wrap it.
     double* x = state_.x.data();
@@ -283,7 +279,7 @@ Scene resolve_scene(const Scene& scene, std::optional<Prerun>& prerun, const Run
                         prerun->mean_u, prerun->simulated));
     const Derived der = derive(scene);
     const double d = scene.sediment.diameter;
-    // Spec 1.6 step 2: N = q_B L / (A3 d^2 u_p), rounded; L adjusted so N is exact.
+    // The flow chart's step 2: N = q_B L / (A3 d^2 u_p), rounded; L adjusted so N is exact.
     const double per_length = der.mpm_rate / (kShape3 * d * d * prerun->mean_u);
     if (!scene.particles.count) {
         const double L0 = scene.domain.length.value_or(scene.domain.initial_length);
@@ -300,7 +296,7 @@ Scene resolve_scene(const Scene& scene, std::optional<Prerun>& prerun, const Run
 
 namespace {
 
-// Spec 3: starting states may not overlap (with collisions on). Sorted by x, each particle
+// Starting states may not overlap (with collisions on). Sorted by x, each particle
 // is checked against those within d ahead of it, periodic images included; the first pair
 // in the order of the numbers is named.
 void check_no_overlap(const Scene& sc, const ParticleArrays& s, const PeriodicX& periodic) {

@@ -11,8 +11,8 @@
 #include <optional>
 #include <vector>
 
-#include "engine/integrator.hpp"
 #include "core/physics.hpp"
+#include "engine/integrator.hpp"
 #include "engine/scheduler.hpp"
 #include "engine/statistics.hpp"
 #include "engine/storage_order.hpp"
@@ -24,7 +24,7 @@ struct StageTimes {
     double statistics = 0, output = 0, wall = 0;
 };
 
-// The pre-run's distilled result (spec 1.6 steps 1-3).
+// The pre-run's distilled result (the flow chart's steps 1-3).
 struct Prerun {
     double mean_u = 0;  // [m/s]
     Summary summary;
@@ -65,9 +65,6 @@ class Engine {
     void set_storage_sort_interval(std::uint32_t steps);
     std::uint32_t storage_sort_interval() const { return storage_sort_interval_; }
     std::uint64_t storage_sorts() const { return storage_sorts_; }
-    // The pair sweep's dense chunks by offset (default) or one place at a time: the same
-    // run either way, at another speed (ContactScheduler::set_sweep_by_offset).
-    void set_sweep_by_offset(bool on) { scheduler_.set_sweep_by_offset(on); }
 
   private:
     // Moves every per-particle array into the broad phase's x order.
@@ -122,13 +119,13 @@ struct RunControl {
     bool all_pairs_broad_phase = false;             // the test oracle
 };
 
-// Spec 1.6 steps 1-2: the pre-run and the particle count. Fills in N and L.
+// The flow chart's steps 1-2: the pre-run and the particle count. Fills in N and L.
 Prerun run_prerun(const Scene& scene, const RunControl& control = {});
 // Resolves `auto` values (N, L) into an effective scene; runs the pre-run when needed.
 Scene resolve_scene(const Scene& scene, std::optional<Prerun>& prerun,
                     const RunControl& control = {});
 
-// Spec 1.6 step 3, the starting states as `run` makes them: the scene's explicit
+// The flow chart's step 3, the starting states as `run` makes them: the scene's explicit
 // particles.initial (checked for overlaps when particles collide), else one particle
 // resting on the bed at x = 0 (single mode), else the group spread over L with states
 // drawn from the pre-run's samples by `seed` (place_group). Input errors throw InputError.

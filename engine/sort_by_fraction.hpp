@@ -1,6 +1,6 @@
 // Sorting contacts by their step fraction r in [0, 1]: a bucket sort, one bucket per
 // element, each bucket sorted by the full order. The contacts of a step spread over
-// [0, 1], so a bucket holds about one; their std::sort was 2 % of a step at N = 1e5.
+// [0, 1], so a bucket holds about one: O(n), where std::sort is O(n log n).
 #pragma once
 #include <algorithm>
 #include <cstddef>

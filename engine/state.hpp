@@ -12,7 +12,7 @@ namespace bedload {
 struct alignas(32) ContactFields {  // aligned: a record never straddles two lines
     std::uint64_t id = 0;           // the particle's stream key (its number in the run)
     std::uint64_t draws = 0;        // position in the particle's random stream
-    // The bed patch under the particle (spec 1.3): grain centres at origin + k * spacing,
+    // The bed patch under the particle: grain centres at origin + k * spacing,
     // and how many patches it has had (the patch's key in the particle's stream).
     double patch_origin = 0.0;
     std::uint64_t patch_count = 0;

@@ -1,4 +1,4 @@
-// Statistics (spec 1.6), accumulated while running in blocks of simulated time,
+// Statistics (the flow chart's step 6), accumulated while running in blocks of simulated time,
 // with the block-to-block spread for uncertainty bands and a convergence test.
 #pragma once
 #include <cstdint>

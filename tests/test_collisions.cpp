@@ -385,8 +385,8 @@ TEST(BroadPhase, SweepByOffsetGivesTheSameRunAsAllPairs) {
             sweep.step(step, true);
             oracle.step(step, true);
         }
-        EXPECT_GT(sweep.contacts().chunks_swept_by_offset(), 30u);
-        EXPECT_GT(sweep.contacts().places_swept_past_offsets(), 30u);
+        EXPECT_GT(sweep.contacts().diagnostics().chunks_swept_by_offset, 30u);
+        EXPECT_GT(sweep.contacts().diagnostics().places_swept_past_offsets, 30u);
         EXPECT_GT(sweep.contacts().counters().particle_collisions, 50u);
         EXPECT_EQ(sweep.contacts().counters().particle_collisions,
                   oracle.contacts().counters().particle_collisions);

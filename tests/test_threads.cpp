@@ -93,9 +93,11 @@ Result run(const Case& c, int threads, bool force_fallback = false,
         st.u[i] = 0.5 + 0.6 * r(1);
         st.v[i] = -0.3 + 0.6 * r(2);
     }
-    e.scheduler().force_lane_fallback(force_fallback);
-    e.scheduler().set_fusion(tile_places > 0);
-    if (tile_places > 0) e.scheduler().set_tile_places(tile_places, 4 * tile_places);
+    ContactOptions options;
+    options.force_undo = force_fallback;
+    options.tile_fusion = tile_places > 0;
+    if (tile_places > 0) options.tile_places = tile_places, options.fuse_min = 4 * tile_places;
+    e.scheduler().set_options(options);
     e.set_storage_sort_interval(sort_interval);
     std::vector<Event> events;
     for (int k = 0; k < c.steps; ++k) {
@@ -119,10 +121,10 @@ Result run(const Case& c, int threads, bool force_fallback = false,
             by_number(st.v),
             e.contacts().counters(),
             events,
-            e.contacts().lane_steps(),
-            e.contacts().lane_fallbacks(),
-            e.contacts().fused_steps(),
-            e.contacts().fused_fallbacks(),
+            e.contacts().diagnostics().lane_steps,
+            e.contacts().diagnostics().lane_fallbacks,
+            e.contacts().diagnostics().fused_steps,
+            e.contacts().diagnostics().fused_fallbacks,
             e.statistics().hops(),
             e.statistics().hops_per_sequence()};
 }
