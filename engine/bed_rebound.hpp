@@ -4,8 +4,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "engine/rng.hpp"
 #include "core/scene.hpp"
+#include "engine/rng.hpp"
 #include "engine/segment.hpp"
 
 namespace bedload {

@@ -3,9 +3,9 @@
 #include <atomic>
 #include <type_traits>
 
+#include "core/simd_math.hpp"
 #include "engine/forces.hpp"
 #include "engine/parallel.hpp"
-#include "core/simd_math.hpp"
 
 namespace bedload {
 
@@ -28,7 +28,7 @@ inline void step_particle(const Accel& accel, const Rk45Control& c, double fu, d
 // 64 particles: the padded last block, a short last chunk) to its scalar copy, whose log
 // differs from the vector one in the last bit, so a particle's bits depended on its slot
 // in the arrays, which the sort of the storage changes (storage_order.hpp). Blocks of 256
-// (a call per block of 64 cost the cheap gravity-only kernel 15-25 %); what is left over
+// (a call per block of 64 weighs on the cheap gravity-only kernel); what is left over
 // goes in blocks of 64, the last one padded (a block of one vector, 8, ran in other bits:
 // GCC unrolls so short a loop instead of vectorising it).
 inline constexpr std::size_t kKernelBlock = 256;

@@ -6,8 +6,8 @@
 #include <type_traits>
 #include <vector>
 
-#include "engine/dense_output.hpp"
 #include "core/scene.hpp"
+#include "engine/dense_output.hpp"
 #include "engine/state.hpp"
 
 namespace bedload {

@@ -1,6 +1,7 @@
 // The pairs that collided this step, for paper timing's rule of at most one collision per
 // pair per step. A sorted vector would make each insertion O(C) and a step O(C^2) in
-// its C collisions (memmove, in a dense flow at N = 1e5). This is an open-addressing hash set: O(1) insertion and lookup, cleared in O(C) (only the filled
+// its C collisions (memmove, in a dense flow at N = 1e5). This is an open-addressing
+// hash set: O(1) insertion and lookup, cleared in O(C) (only the filled
 // slots are reset), its capacity kept from step to step. Only membership is asked, so the
 // slot order (the hash) cannot change a result.
 #pragma once

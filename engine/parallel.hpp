@@ -31,7 +31,7 @@ inline int thread_id() {
 inline constexpr std::size_t kChunk = 4096;
 // Below this many particles a stage runs on one thread. With 2 or 3 chunks one thread
 // gets twice the other's work, and the step's serial parts weigh more: at N = 1e4 two
-// threads ran at 0.88-0.93 of one (Ratios/interleaved, three runs), at 2e4 at 1.09-1.21.
+// threads run slower than one, from about 2e4 on faster (Ratios/interleaved).
 inline constexpr std::size_t kParallelMin = 4 * kChunk;
 
 inline std::size_t chunks(std::size_t n) {

@@ -8,7 +8,7 @@ namespace bedload {
 
 // The fields of a particle that a contact reads and the integrator does not, in one record:
 // a contact at a scattered slot then brings in one line for them, not four. At N >= 1e5 the
-// contact loop's time sat on the prefetches of a particle's lines, about fifteen of them.
+// contact loop waits on each of a particle's lines (about fifteen), so fewer lines are less wait.
 struct alignas(32) ContactFields {  // aligned: a record never straddles two lines
     std::uint64_t id = 0;           // the particle's stream key (its number in the run)
     std::uint64_t draws = 0;        // position in the particle's random stream

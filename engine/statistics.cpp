@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
-#include "engine/parallel.hpp"
 #include "core/physics.hpp"
-#include "engine/prefetch.hpp"
 #include "core/simd_math.hpp"
+#include "engine/parallel.hpp"
+#include "engine/prefetch.hpp"
 
 namespace bedload {
 

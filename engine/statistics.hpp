@@ -5,8 +5,8 @@
 #include <optional>
 #include <vector>
 
-#include "engine/events.hpp"
 #include "core/scene.hpp"
+#include "engine/events.hpp"
 #include "engine/state.hpp"
 
 namespace bedload {

@@ -1,9 +1,8 @@
 // Particle storage kept in x order. The broad phase sorts an index array by x every step,
 // but the state arrays keep whatever order the particles had: over a long run, particles
 // that are neighbours in x drift apart in memory, and every stage that reads a particle's
-// neighbours (the pair candidates, the contacts in time order) misses the cache. At
-// N = 1e6 a start whose index order is unrelated to x ran at 0.64 of a sorted one
-// (Step/full_physics_shuffled against Step/full_physics, before this sort existed).
+// neighbours (the pair candidates, the contacts in time order) misses the cache
+// (Step/full_physics_shuffled against Step/full_physics at N = 1e6 shows how much).
 //
 // Every kStorageSortInterval steps the engine moves every per-particle array that carries
 // over between steps into the broad phase's order (Engine::sort_storage), through the end
@@ -24,9 +23,9 @@
 namespace bedload {
 
 // Steps between two sorts. Between them the storage drifts out of x order with the
-// particles' relative motion; a sort costs about half a step (35 ms at N = 1e6, sorting
-// every step). Ratios/storage_sort at 1e6 from a shuffled start, sorting every 1, 4, 8,
-// 16, 32, 64 steps: 0.94, 1.25, 1.35, 1.46, 1.47-1.49, 1.37-1.43 times never sorting.
+// particles' relative motion; a sort costs about half a step, so sorting every step
+// loses to never sorting, and every few dozen steps gains most (Ratios/storage_sort at
+// 1e6 from a shuffled start; docs/bench.md has the intervals measured).
 inline constexpr std::uint32_t kStorageSortInterval = 32;
 // Below this the arrays fit in the cache and there is nothing to gain.
 inline constexpr std::size_t kStorageSortMin = kParallelMin;

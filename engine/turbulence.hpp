@@ -5,8 +5,8 @@
 #pragma once
 #include <cmath>
 
-#include "engine/rng.hpp"
 #include "core/scene.hpp"
+#include "engine/rng.hpp"
 #include "engine/state.hpp"
 
 namespace bedload {
