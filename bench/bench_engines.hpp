@@ -235,5 +235,6 @@ void InterleavedScaling(benchmark::State& state, const Variant& v);
 void InterleavedStorageSort(benchmark::State& state);
 void InterleavedSweepByOffset(benchmark::State& state);
 void InterleavedTileFusion(benchmark::State& state);
+void InterleavedLanes(benchmark::State& state);
 
 }  // namespace bedload::bench

@@ -294,7 +294,7 @@ void InterleavedStorageSort(benchmark::State& state) {
 
 // One optimisation as one measurement: two engines of variant v from the same start, A
 // with the optimisation and B without it (`without` switches it off), step in alternating
-// blocks of `block` steps, one thread. Their runs must stay bitwise the same; the
+// blocks of `block` steps, on `threads` threads. Their runs must stay bitwise the same; the
 // benchmark fails if not. Counters (named by `names`): B's time over A's, A's and B's
 // particle-steps per second; `extra(state, a)` adds A's own.
 struct SwitchCounters {
@@ -302,10 +302,11 @@ struct SwitchCounters {
 };
 template <class Without, class Extra>
 void interleaved_switch(benchmark::State& state, const Variant& v, int block,
-                        const SwitchCounters& names, Without&& without, Extra&& extra) {
+                        const SwitchCounters& names, Without&& without, Extra&& extra,
+                        int threads = 1) {
     const int n = int(state.range(0));
     spun_cache().reset();  // two engines of their own; no third one alive
-    const Threads one(1);
+    const Threads scope(threads);
     const std::unique_ptr<Spun> systems[2] = {fresh(v, n), fresh(v, n)};
     ContactOptions options;
     without(options);
@@ -327,7 +328,7 @@ void interleaved_switch(benchmark::State& state, const Variant& v, int block,
     }
     const double steps = double(state.iterations()) * block * n;
     common_counters(state, n, systems[0]->engine->dt());
-    state.counters["threads"] = 1;
+    state.counters["threads"] = threads;
     state.counters[names.with_per_s] = steps / seconds[0];
     state.counters[names.without_per_s] = steps / seconds[1];
     state.counters[names.ratio] = seconds[1] / seconds[0];
@@ -357,6 +358,19 @@ void InterleavedTileFusion(benchmark::State& state) {
             st.counters["fused_steps"] =
                 double(a.engine->contacts().diagnostics().fused_steps) / double(a.step);
         });
+}
+
+// Lanes (contact_lanes.cpp) at table 1's density on two threads: the contacts after the
+// pass in lanes at once, and as one lane, in blocks of 10 steps.
+void InterleavedLanes(benchmark::State& state) {
+    interleaved_switch(
+        state, Variant{"full_physics"}, 10, {"lanes_to_one_lane", "lanes_per_s", "one_lane_per_s"},
+        [](ContactOptions& o) { o.lanes = false; },
+        [](benchmark::State& st, const Spun& a) {
+            st.counters["lane_steps"] =
+                double(a.engine->contacts().diagnostics().lane_steps) / double(a.step);
+        },
+        std::min(2, cores()));
 }
 
 }  // namespace bedload::bench

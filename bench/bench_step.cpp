@@ -28,6 +28,8 @@
 //                             in alternating blocks (the same run, checked)
 //  Ratios/tile_fusion/N       full_physics: the contacts fused into the integrator's pass
 //                             and after it, in alternating blocks (the same run, checked)
+//  Ratios/lanes/N             full_physics on two threads: the contacts after the pass in
+//                             lanes and as one lane, alternating (the same run, checked)
 //  Memory/full_physics/N      resident bytes per particle of an engine (trajectories aside)
 //  Output/trajectory_{double,float32}/N   run-file frames: seconds and bytes per frame
 //  GroupRun_table1, SingleRun_table1      the table-1 runs to convergence
@@ -371,6 +373,11 @@ void register_all() {
         ->Arg(1000000)
         ->Iterations(4)
         ->UseRealTime();
+    for (const auto& [n, iterations] : {std::pair{100000, 10}, {1000000, 2}})
+        benchmark::RegisterBenchmark("Ratios/lanes", InterleavedLanes)
+            ->Arg(n)
+            ->Iterations(iterations)
+            ->UseRealTime();
 
     for (bool f32 : {false, true})
         for (int n : {10000, 100000})

@@ -18,8 +18,8 @@ bool ContactScheduler::run_in_lanes(ParticleArrays& s, double upstream) {
     const auto threads = std::size_t(max_threads());
     // With threads, a large system, chord paths (paper and ordered timing; dense paths are
     // all records of lane 0) and a broad phase to cut along.
-    const bool lanes = threads > 1 && n >= kParallelMin && !dense_mode_ && pairs_on_ &&
-                       threads <= 32 && split_lanes(s, threads);
+    const bool lanes = options_.lanes && threads > 1 && n >= kParallelMin && !dense_mode_ &&
+                       pairs_on_ && threads <= 32 && split_lanes(s, threads);
     active_lanes_ = lanes ? threads : 1;
     undoable_ = lanes;
     if (!lanes) return false;

@@ -16,6 +16,9 @@ struct ContactOptions {
     // (Ratios/tile_fusion).
     bool tile_fusion = true;
     std::size_t tile_places = 4096, fuse_min = 262144;
+    // Lanes (contact_lanes.cpp): on several threads the contacts after the pass run in
+    // lanes at once, or as one lane (Ratios/lanes).
+    bool lanes = true;
     // Every step whose contacts ran in lanes or tiles is undone and run again as one lane:
     // the tests' check that the undo is exact.
     bool force_undo = false;
