@@ -1,6 +1,6 @@
-// What the engine benchmarks share (bench_step.cpp, bench_runs.cpp): the table-1 group
-// and the dense flow at N as benchmark variants, their saltating starts, the spun-up
-// engines shared by benchmarks of the same setup, and the OpenMP thread scope.
+// What the engine benchmarks share (bench_step.cpp, bench_ratios.cpp, bench_runs.cpp): the table-1
+// group and the dense flow at N as benchmark variants, their saltating starts, the spun-up engines
+// shared by benchmarks of the same setup, and the OpenMP thread scope.
 #pragma once
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
@@ -19,6 +19,7 @@
 
 #include "engine/rng.hpp"
 #include "engine/simulation.hpp"
+#include "engine/stopwatch.hpp"
 #include "tests/fixtures/table1_group.hpp"
 
 namespace bedload::bench {
@@ -31,11 +32,6 @@ inline constexpr std::uint64_t kSpinUpSteps = 50;  // 0.1 s at dt = 0.002 s, bef
 // take longer than this is skipped with a message (e.g. an O(N^2) sort of an unsorted start).
 inline constexpr double kFirstStepBudget = 30;  // [s]
 inline constexpr std::uint64_t kSeed = 9;
-
-using Clock = std::chrono::steady_clock;
-inline double seconds_since(Clock::time_point t0) {
-    return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 inline int cores() {
     return omp_get_num_procs();
@@ -197,6 +193,15 @@ inline void common_counters(benchmark::State& state, int n, double dt) {
     state.counters["N"] = n;
     state.counters["dt_s"] = dt;
 }
+
+// The rows of bench_ratios.cpp, registered by bench_step.cpp in the order they run.
+void BareKernelRK4(benchmark::State& state);
+void InterleavedRatios(benchmark::State& state);
+void InterleavedScaling(benchmark::State& state, const Variant& v);
+void InterleavedStorageSort(benchmark::State& state);
+void InterleavedSweepByOffset(benchmark::State& state);
+void InterleavedTileFusion(benchmark::State& state);
+void InterleavedLanes(benchmark::State& state);
 
 // The benchmarks of bench_runs.cpp, registered with the others in bench_step.cpp.
 void MemoryFullPhysics(benchmark::State& state);

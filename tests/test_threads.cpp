@@ -74,9 +74,11 @@ Result run(const Case& c, int threads, bool force_fallback = false,
         // Dense: two layers, 1.2 d apart in y, so that the start has no overlap.
         fixture::place(st, i, fixture::saltating_start(5, i, x, c.dense ? 2 : 1, int(i % 2)));
     }
-    e.scheduler().force_lane_fallback(force_fallback);
-    e.scheduler().set_fusion(tile_places > 0);
-    if (tile_places > 0) e.scheduler().set_tile_places(tile_places, 4 * tile_places);
+    ContactOptions options;
+    options.force_undo = force_fallback;
+    options.tile_fusion = tile_places > 0;
+    if (tile_places > 0) options.tile_places = tile_places, options.fuse_min = 4 * tile_places;
+    e.scheduler().set_options(options);
     e.set_storage_sort_interval(sort_interval);
     std::vector<Event> events;
     for (int k = 0; k < c.steps; ++k) {
@@ -98,10 +100,10 @@ Result run(const Case& c, int threads, bool force_fallback = false,
             by_number(st.v),
             e.contacts().counters(),
             events,
-            e.contacts().lane_steps(),
-            e.contacts().lane_fallbacks(),
-            e.contacts().fused_steps(),
-            e.contacts().fused_fallbacks(),
+            e.contacts().diagnostics().lane_steps,
+            e.contacts().diagnostics().lane_fallbacks,
+            e.contacts().diagnostics().fused_steps,
+            e.contacts().diagnostics().fused_fallbacks,
             e.statistics().hops(),
             e.statistics().hops_per_sequence()};
 }
