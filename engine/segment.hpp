@@ -34,25 +34,13 @@ struct Segment {
 
     Vec2 position(double r) const {
         if (!curved) return a + b * r;
-        if (pieces) {
-            double theta;
-            const Rk45Piece& pc = piece_at(r, theta);
-            return Vec2(pc.value(theta, 0), pc.value(theta, 1));
-        }
-        const double t = (r - r0) / (1.0 - r0), t2 = t * t, t3 = t2 * t;
-        return (2 * t3 - 3 * t2 + 1) * p0 + (t3 - 2 * t2 + t) * span * v0 + (3 * t2 - 2 * t3) * p1 +
-               (t3 - t2) * span * v1;
+        if (pieces) return piece_value(r, 0);
+        return hermite(r, p0, v0, p1, v1);
     }
     Vec2 velocity(double r) const {
         if (!curved) return c + g * r;
-        if (pieces) {
-            double theta;
-            const Rk45Piece& pc = piece_at(r, theta);
-            return Vec2(pc.value(theta, 2), pc.value(theta, 3));
-        }
-        const double t = (r - r0) / (1.0 - r0), t2 = t * t, t3 = t2 * t;
-        return (2 * t3 - 3 * t2 + 1) * v0 + (t3 - 2 * t2 + t) * span * acc0 +
-               (3 * t2 - 2 * t3) * v1 + (t3 - t2) * span * acc1;
+        if (pieces) return piece_value(r, 2);
+        return hermite(r, v0, acc0, v1, acc1);
     }
     // The time derivative of velocity(r). Straight motion after a contact has none; a
     // chord (paper and ordered timing) is never asked: straight pairs are solved in
@@ -114,6 +102,19 @@ struct Segment {
 
   private:
     // The piece that covers fraction r, and theta in it.
+    // The cubic Hermite curve over [r0, 1] through f0 with slope m0 at r0 and f1 with
+    // slope m1 at 1, the slopes per unit time (scaled by the time the segment covers).
+    Vec2 hermite(double r, const Vec2& f0, const Vec2& m0, const Vec2& f1, const Vec2& m1) const {
+        const double t = (r - r0) / (1.0 - r0), t2 = t * t, t3 = t2 * t;
+        return (2 * t3 - 3 * t2 + 1) * f0 + (t3 - 2 * t2 + t) * span * m0 + (3 * t2 - 2 * t3) * f1 +
+               (t3 - t2) * span * m1;
+    }
+    // Components `component` and `component + 1` of the rk45 piece's dense output at r.
+    Vec2 piece_value(double r, int component) const {
+        double theta;
+        const Rk45Piece& pc = piece_at(r, theta);
+        return Vec2(pc.value(theta, component), pc.value(theta, component + 1));
+    }
     const Rk45Piece& piece_at(double r, double& theta) const {
         const double t = (r - r0) / (1.0 - r0) * span;
         std::uint32_t k = first;
@@ -145,7 +146,7 @@ inline Extent extent(const Segment& s, double r_min) {
 
 // Earliest r in [r_min, 1] at which |q + w r| reaches `distance` while closing in,
 // for relative position q + w r. Returns r_min when already inside and closing in
-// (spec 1.4: an overlapping pair gets r_c at the segment start), or -1 for no contact.
+// (an overlapping pair gets r_c at the segment start: it collides at once), or -1 for no contact.
 inline double first_touch(const Vec2& q, const Vec2& w, double distance, double r_min) {
     const Vec2 start = q + w * r_min;
     const double closing = start.dot(w);  // < 0 while the distance shrinks
@@ -169,7 +170,8 @@ inline double first_touch(const Vec2& q, const Vec2& w, double distance, double 
 // crossing is bisected to rounding. Already inside at r_min (gap <= 0), the decision
 // is the rate's, not the gap's, whose change over a short probe can be below rounding:
 //  - closing in (rate < 0), or at rest on the surface and pressed into it (rate == 0,
-//    curvature < 0): r_min (spec 1.4: an overlapping pair gets r_c at the segment start);
+//    curvature < 0): r_min (an overlapping pair gets r_c at the segment start: it collides at
+//    once);
 //  - leaving (just after a contact): the path can come back only where the gap shrinks
 //    again, so the first r where rate < 0 is found (sampled, bisected); still inside
 //    there, that is the contact; out again, the search from above continues from there.

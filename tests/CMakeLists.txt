@@ -25,7 +25,7 @@ set(BEDLOAD_SLOW_TESTS
     NoAllocation.*
     StudyCli.*
     Examples.*
-    HardCases.CliWritesTheChecksJsonOfSpec4
+    HardCases.CliWritesTheChecksJsonAsAListOfChecks
     HardCases.AFailedCheckFailsTheCommandButKeepsTheJson
     Cases/HardCaseSuite.*
     Group/Threads.*

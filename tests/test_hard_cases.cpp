@@ -114,7 +114,7 @@ TEST(HardCases, StraightContactsFeedTinyBouncesWhileDenseTimingLetsThemDie) {
     }
 }
 
-TEST(HardCases, CliWritesTheChecksJsonOfSpec4) {
+TEST(HardCases, CliWritesTheChecksJsonAsAListOfChecks) {
     TempDir dir;
     const auto r = cli({"study", "hardcases", kSuite, "--case", "exact_contact", "--case",
                         "stiff_drag_rk4_diverges", "-o", dir / "checks.json"});
