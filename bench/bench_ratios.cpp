@@ -274,17 +274,4 @@ void InterleavedTileFusion(benchmark::State& state) {
         });
 }
 
-// Lanes (contact_lanes.cpp) at table 1's density on two threads: the contacts after the
-// pass in lanes at once, and as one lane, in blocks of 10 steps.
-void InterleavedLanes(benchmark::State& state) {
-    interleaved_switch(
-        state, Variant{"full_physics"}, 10, {"lanes_to_one_lane", "lanes_per_s", "one_lane_per_s"},
-        [](ContactOptions& o) { o.lanes = false; },
-        [](benchmark::State& st, const Spun& a) {
-            st.counters["lane_steps"] =
-                double(a.engine->contacts().diagnostics().lane_steps) / double(a.step);
-        },
-        std::min(2, cores()));
-}
-
 }  // namespace bedload::bench

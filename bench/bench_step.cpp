@@ -28,7 +28,6 @@
 //                             in alternating blocks (the same run, checked)
 //  Ratios/tile_fusion/N       contacts fused into the integrator's pass in tiles and after
 //                             it, in alternating blocks (the same run, checked)
-//  Ratios/lanes/N             two threads: contacts in lanes and as one lane, alternating
 //  Memory/full_physics/N      resident bytes per particle of an engine (trajectories aside)
 //  Output/trajectory_{double,float32}/N   run-file frames: seconds and bytes per frame
 //  GroupRun_table1, SingleRun_table1      the table-1 runs to convergence
@@ -93,10 +92,7 @@ void step_benchmark(benchmark::State& state, const Variant& v, int threads) {
         double(c1.particle_collisions - c0.particle_collisions) / steps;
     state.counters["bed_impacts_per_step"] = double(c1.bed_impacts - c0.bed_impacts) / steps;
     state.counters["allocations_per_step"] = double(in_steps) / steps;
-    // Steps whose contacts ran in parallel lanes, and lane steps undone and run serially.
     const ContactDiagnostics d1 = e.contacts().diagnostics();
-    state.counters["lane_steps"] = double(d1.lane_steps - d0.lane_steps) / steps;
-    state.counters["lane_fallbacks"] = double(d1.lane_fallbacks - d0.lane_fallbacks) / steps;
     // Steps whose contacts ran fused into the integrator's pass (N >= 262144),
     // and those undone and run after it.
     state.counters["fused_steps"] = double(d1.fused_steps - d0.fused_steps) / steps;
@@ -210,11 +206,6 @@ void register_all() {
         ->Arg(1000000)
         ->Iterations(4)
         ->UseRealTime();
-    for (const auto& [n, iterations] : {std::pair{100000, 10}, {1000000, 2}})
-        benchmark::RegisterBenchmark("Ratios/lanes", InterleavedLanes)
-            ->Arg(n)
-            ->Iterations(iterations)
-            ->UseRealTime();
 
     for (bool f32 : {false, true})
         for (int n : {10000, 100000})

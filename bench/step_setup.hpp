@@ -201,7 +201,6 @@ void InterleavedScaling(benchmark::State& state, const Variant& v);
 void InterleavedStorageSort(benchmark::State& state);
 void InterleavedSweepByOffset(benchmark::State& state);
 void InterleavedTileFusion(benchmark::State& state);
-void InterleavedLanes(benchmark::State& state);
 
 // The benchmarks of bench_runs.cpp, registered with the others in bench_step.cpp.
 void MemoryFullPhysics(benchmark::State& state);

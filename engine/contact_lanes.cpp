@@ -1,10 +1,8 @@
-// Lanes: the contacts after the integrator's pass on several threads at once. The sorted
-// order is cut at gaps that no contact can cross this step, each lane runs the contacts
-// of its stretch in time order (run_lane), and the lanes' events merge back into the one
-// lane's order. A lane that meets another lane's particle, or paths that end up within d
-// of each other across a cut, undo the step's contacts, which then run again as one lane:
-// bitwise the same result on any thread count (see docs/performance.md, "Lanes: two
-// threads in the contact stage").
+// The lanes the contacts run in: lane 0 after the integrator's pass, and one lane per
+// thread for the tiles fused into the pass (contact_tiles.cpp). What the lanes share: the
+// candidates they start from, the check that no contact joined two lanes across their
+// cuts, the undo of a step's contacts, and the merge of their events into the one lane's
+// order, so that where the contacts ran never changes a bit.
 #include <exception>
 #include <limits>
 
@@ -13,111 +11,11 @@
 
 namespace bedload {
 
-bool ContactScheduler::run_in_lanes(ParticleArrays& s, double upstream) {
-    const std::size_t n = s.size();
-    const auto threads = std::size_t(max_threads());
-    // With threads, a large system, chord paths (paper and ordered timing; dense paths are
-    // all records of lane 0) and a broad phase to cut along.
-    const bool lanes = options_.lanes && threads > 1 && n >= kParallelMin && !dense_mode_ &&
-                       pairs_on_ && threads <= 32 && split_lanes(s, threads);
-    active_lanes_ = lanes ? threads : 1;
-    undoable_ = lanes;
-    if (!lanes) return false;
-    for (std::size_t l = 0; l < active_lanes_; ++l) {
-        lanes_[l].max_excursion = max_excursion_;
-        lanes_[l].max_upstream = upstream;
-    }
-    ++diagnostics_.lane_steps;
-    std::exception_ptr error;
-    bool conflict = false;
-#pragma omp parallel for schedule(static, 1) num_threads(int(active_lanes_)) reduction(|| \
-                                                                                       : conflict)
-    for (std::ptrdiff_t l = 0; l < std::ptrdiff_t(active_lanes_); ++l) {
-        ContactLane& L = lanes_[std::size_t(l)];
-        try {
-            collect_candidates(L);
-            L.sort_initial();
-            if (!L.conflict) run_lane(L, s);
-        } catch (...) {
-#pragma omp critical(bedload_lane_error)
-            if (!error) error = std::current_exception();
-            L.conflict = true;
-        }
-        conflict = conflict || L.conflict;
-    }
-    if (error) std::rethrow_exception(error);
-    if (!(conflict || options_.force_undo || !lanes_stayed_apart(s))) return true;
-    ++diagnostics_.lane_fallbacks;
-    undo_lanes(s);
-    active_lanes_ = 1;
-    undoable_ = false;
-    return false;
-}
-
 void ContactScheduler::collect_candidates(ContactLane& L) {
-    // Straight from the threads' lists, on the lane's own thread: no serial merge, and
-    // the lane's pool is written by the thread that reads it. (The lane is empty: every
-    // lane is cleared at the start of the step, and again when undone.)
-    const bool split = active_lanes_ > 1;
+    // Straight from the threads' lists, in their order: no serial merge. (The lane is
+    // empty: every lane is cleared at the start of the step, and again when undone.)
     for (const std::vector<Candidate>& found : found_)
-        for (std::size_t k = 0; k < found.size(); ++k) {
-            const Candidate& c = found[k];
-            if (split && k + 2 * kPrefetchAhead < found.size()) {
-                // A lane asks each candidate's place: scattered reads, each a miss unasked.
-                broad_.prefetch_place(found[k + 2 * kPrefetchAhead].i);
-                broad_.prefetch_place(found[k + 2 * kPrefetchAhead].j);
-            }
-            if (split && !L.holds(broad_.place(c.i))) continue;
-            if (split && c.j != c.i && !L.holds(broad_.place(c.j))) L.conflict = true;
-            L.add_initial(c);
-        }
-}
-
-bool ContactScheduler::gap_before(const ParticleArrays& s, std::size_t place, double reach) const {
-    // No particle before `place` (in the sweep's direction, images included) reaches it:
-    // the test of the sweep's first pass, for every place within one window before it.
-    const std::uint32_t* order = broad_.order().data();
-    const double* keys = broad_.keys().data();
-    const double window = reach + max_excursion_;
-    bool gap = false;  // the walk ends without a verdict: every other place is in the window
-    const bool domain_end = broad_.scan_back(place, [&](std::size_t m, double offset) {
-        if (keys[m] + offset < keys[place] - window) return !(gap = true);
-        const std::uint32_t i = order[m];
-        return s.resting[i] || reach_ahead(keys[m], s.x_end[i], reach) + offset < keys[place];
-    });
-    return domain_end || gap;
-}
-
-bool ContactScheduler::split_lanes(const ParticleArrays& s, std::size_t count) {
-    const std::size_t n = broad_.size();
-    const double reach = physics_.d + max_excursion_;
-    if (broad_.sweeps_all(2.0 * (reach + max_excursion_) * double(count))) return false;
-    // Cuts near equal shares of the sorted order, each moved forward to the first gap.
-    std::size_t cuts[64];
-    for (std::size_t l = 0; l < count; ++l) {
-        std::size_t place = l * n / count, tries = 0;
-        while (!gap_before(s, place, reach)) {
-            if (++tries > n / (4 * count)) return false;  // no gap in a quarter share
-            place = (place + 1) % n;
-        }
-        cuts[l] = place;
-        if (l > 0 && cuts[l] <= cuts[l - 1]) return false;
-    }
-    for (std::size_t l = 0; l < count; ++l) {
-        lanes_[l].first_place = std::uint32_t(cuts[l]);
-        lanes_[l].last_place = std::uint32_t(cuts[(l + 1) % count]);
-    }
-    return true;
-}
-
-bool ContactScheduler::lanes_stayed_apart(const ParticleArrays& s) const {
-    double excursion = max_excursion_;
-    std::uint32_t cuts[64];
-    for (std::size_t l = 0; l < active_lanes_; ++l) {
-        excursion = std::max(excursion, lanes_[l].max_excursion);
-        cuts[l] = lanes_[l].first_place;
-    }
-    return stayed_apart(s, cuts, active_lanes_, excursion);
+        for (const Candidate& c : found) L.add_initial(c);
 }
 
 bool ContactScheduler::stayed_apart(const ParticleArrays& s, const std::uint32_t* cuts,

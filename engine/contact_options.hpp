@@ -16,19 +16,13 @@ struct ContactOptions {
     // (Ratios/tile_fusion).
     bool tile_fusion = true;
     std::size_t tile_places = 4096, fuse_min = 262144;
-    // Lanes (contact_lanes.cpp): on several threads the contacts after the pass run in
-    // lanes at once, or as one lane (Ratios/lanes).
-    bool lanes = true;
-    // Every step whose contacts ran in lanes or tiles is undone and run again as one lane:
+    // Every step whose contacts ran in fused tiles is undone and run again as one lane:
     // the tests' check that the undo is exact.
     bool force_undo = false;
 };
 
 // How often the optimisations ran, and how often they were undone.
 struct ContactDiagnostics {
-    // Steps whose contacts ran in several lanes at once, and those of them undone and run
-    // again as one lane because a lane met another's particle.
-    std::uint64_t lane_steps = 0, lane_fallbacks = 0;
     // Steps whose contacts ran fused into the pass, and those undone and run after it.
     std::uint64_t fused_steps = 0, fused_fallbacks = 0;
     // Chunks of places the pair sweep took by offset (dense chunks), and the places it

@@ -248,13 +248,11 @@ void ContactScheduler::run_contacts(ParticleArrays& s, std::vector<Event>& event
     // Chords reach upstream at most as far as the pass's did; dense timing's records as far
     // as their excursion.
     const double upstream = dense_mode_ ? max_excursion_ : pass_upstream();
-    if (!run_in_lanes(s, upstream)) {
-        lanes_[0].max_excursion = max_excursion_;
-        lanes_[0].max_upstream = upstream;
-        collect_candidates(lanes_[0]);
-        lanes_[0].sort_initial();
-        run_lane(lanes_[0], s);
-    }
+    lanes_[0].max_excursion = max_excursion_;
+    lanes_[0].max_upstream = upstream;
+    collect_candidates(lanes_[0]);
+    lanes_[0].sort_initial();
+    run_lane(lanes_[0], s);
     merge_lane_events(events);
 }
 

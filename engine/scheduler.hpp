@@ -224,21 +224,14 @@ class ContactScheduler {
         return upstream;
     }
 
-    // ---- Lanes (contact_lanes.cpp): with several threads the domain is cut into lanes at
-    // gaps no contact can cross this step, and the lanes run at once; a lane that meets a
-    // particle of another lane flags a conflict, and the step's contacts are then undone
-    // and processed again as one lane. Without a conflict the lanes' contacts are those of
-    // one lane over the whole domain, and their events merge back into that one order.
-    // Whether the step's contacts run in lanes (false: one lane), and then run them.
-    bool run_in_lanes(ParticleArrays& s, double upstream);
+    // ---- Lanes (contact_lanes.cpp): after the pass the contacts run in lane 0; the tiles
+    // fused into the pass run in one lane per thread, and a lane that meets a particle of
+    // another flags a conflict: the step's contacts are then undone and run again in lane 0.
+    // Without a conflict the lanes' contacts are those of one lane over the whole domain,
+    // and their events merge back into that one order.
     // Lane L's candidates found before any contact, from every thread's list.
     void collect_candidates(ContactLane& L);
-    // Cuts the sorted order into `count` lanes at gaps that no pair spans; false if it
-    // cannot find such gaps.
-    bool split_lanes(const ParticleArrays& s, std::size_t count);
-    bool gap_before(const ParticleArrays& s, std::size_t place, double reach) const;
     // Whether the lanes' final paths stay more than d apart across every cut.
-    bool lanes_stayed_apart(const ParticleArrays& s) const;
     bool stayed_apart(const ParticleArrays& s, const std::uint32_t* cuts, std::size_t count,
                       double excursion) const;
     void undo_lanes(ParticleArrays& s);

@@ -3,9 +3,9 @@
 // particles in storage (storage_order.hpp). A group at table 1's density
 // (8 particles per 0.2123 m) is stepped on 1 and on 2 threads from the same start; the
 // states (x, y, u, v) must agree bit for bit and so must the contact counters and the
-// event log. On 2 threads the contacts run in two lanes (scheduler.hpp); the lanes' undo
-// is checked by forcing every lane step to fall back to one lane. On one thread at large
-// N they run in tiles fused into the integrator's pass, checked the same two ways.
+// event log. At large N the contacts run in tiles fused into the integrator's pass, one
+// lane per thread (scheduler.hpp); their undo is checked by forcing every fused step to
+// fall back to one lane after the pass.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <omp.h>
@@ -51,7 +51,6 @@ struct Result {
     std::vector<double> x, y, u, v;
     ContactCounters counters;
     std::vector<Event> events;
-    std::uint64_t lane_steps = 0, lane_fallbacks = 0;
     std::uint64_t fused_steps = 0, fused_fallbacks = 0;
     std::vector<Hop> hops;  // the statistics' hops and sequences, from the events
     std::vector<double> sequences;
@@ -100,8 +99,6 @@ Result run(const Case& c, int threads, bool force_fallback = false,
             by_number(st.v),
             e.contacts().counters(),
             events,
-            e.contacts().diagnostics().lane_steps,
-            e.contacts().diagnostics().lane_fallbacks,
             e.contacts().diagnostics().fused_steps,
             e.contacts().diagnostics().fused_fallbacks,
             e.statistics().hops(),
@@ -184,28 +181,6 @@ TEST_P(Threads, TwoThreadsGiveTheOneThreadBits) {
     const Case c = GetParam();
     const Result one = run(c, 1), two = run(c, 2);
     expect_same(c, one, two);
-    EXPECT_EQ(one.lane_steps, 0u);
-    // At table 1's density every step of the 2-thread run has its contacts in two lanes,
-    // none undone. Dense, there is rarely a gap to cut at (the contacts then run as one
-    // lane), which is what that case checks.
-    if (!c.dense) {
-        EXPECT_EQ(two.lane_steps, std::uint64_t(c.steps));
-        EXPECT_EQ(two.lane_fallbacks, 0u);
-    }
-    std::printf("2 threads: %llu of %d steps in lanes, %llu of them undone\n",
-                static_cast<unsigned long long>(two.lane_steps), c.steps,
-                static_cast<unsigned long long>(two.lane_fallbacks));
-}
-
-// A lane step undone (as after a conflict) and run again as one lane gives the same bits.
-TEST_P(Threads, LanesUndoneAndRunAgainGiveTheOneThreadBits) {
-    const Case c = GetParam();
-    const Result one = run(c, 1), forced = run(c, 2, true);
-    expect_same(c, one, forced);
-    if (!c.dense) {
-        EXPECT_GT(forced.lane_steps, 0u);
-    }
-    EXPECT_EQ(forced.lane_fallbacks, forced.lane_steps);
 }
 
 // One thread, the contacts fused into the integrator's pass tile by tile (scheduler.hpp),
@@ -232,10 +207,9 @@ TEST_P(Threads, TilesFusedOnTwoThreadsGiveTheOneLaneBits) {
     const Case c = GetParam();
     const Result one = run(c, 1), fused = run(c, 2, false, 16, 1024);
     expect_same(c, one, fused, "one lane vs fused on 2 threads");
-    std::printf("fused on 2 threads: %llu of %d steps, %llu more undone, %llu in lanes\n",
+    std::printf("fused on 2 threads: %llu of %d steps, %llu more undone\n",
                 static_cast<unsigned long long>(fused.fused_steps), c.steps,
-                static_cast<unsigned long long>(fused.fused_fallbacks),
-                static_cast<unsigned long long>(fused.lane_steps));
+                static_cast<unsigned long long>(fused.fused_fallbacks));
     if (!c.dense) {
         EXPECT_EQ(fused.fused_steps + fused.fused_fallbacks, std::uint64_t(c.steps - 1));
         EXPECT_LE(fused.fused_fallbacks, std::uint64_t(c.steps / 10));
