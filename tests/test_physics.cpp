@@ -3,10 +3,10 @@
 
 #include <cmath>
 
+#include "core/physics.hpp"
 #include "engine/bed_rebound.hpp"
 #include "engine/forces.hpp"
 #include "engine/integrator.hpp"
-#include "core/physics.hpp"
 #include "engine/simulation.hpp"
 
 using namespace bedload;

@@ -16,10 +16,8 @@ namespace {
 
 // A single-particle run of 6 s: a few blocks, quick to re-run.
 report::RunData short_run(const TempDir& dir) {
-    const std::string out = dir / "single.h5";
-    const Result r = cli({"run", config("table1_single.yaml"), "-o", out, "--set", "run.t_end=6",
-                          "--set", "run.block=2", "--set", "run.spin_up=1"});
-    EXPECT_EQ(r.exit_code, 0) << describe(r);
+    const std::string out = run_config(dir, "table1_single.yaml", "single.h5",
+                                       {"run.t_end=6", "run.block=2", "run.spin_up=1"});
     return report::load_run(out, "single");
 }
 

@@ -19,11 +19,8 @@ namespace {
 
 // A single-particle run of 20 s (3 blocks of 5 s after 1 s): 2001 frames of one particle.
 std::string make_run(const TempDir& dir) {
-    const std::string out = dir / "run.h5";
-    const Result r = cli({"run", config("table1_single.yaml"), "-o", out, "--set", "run.t_end=20",
-                          "--set", "run.block=5", "--set", "run.spin_up=1"});
-    EXPECT_EQ(r.exit_code, 0) << describe(r);
-    return out;
+    return run_config(dir, "table1_single.yaml", "run.h5",
+                      {"run.t_end=20", "run.block=5", "run.spin_up=1"});
 }
 
 // The values of a dataset from h5dump's text, in storage order.

@@ -17,10 +17,7 @@ namespace rs = bedload::run_schema;
 namespace {
 
 std::string group_run(const TempDir& dir) {
-    const std::string out = dir / "run.h5";
-    const Result r = cli({"run", config("table1_group.yaml"), "-o", out});
-    EXPECT_EQ(r.exit_code, 0) << describe(r);
-    return out;
+    return run_config(dir, "table1_group.yaml", "run.h5");
 }
 
 std::string attribute_path(const std::string& object, const std::string& name) {

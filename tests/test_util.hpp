@@ -2,6 +2,7 @@
 // (h5dump, h5diff, /usr/bin/python3 with h5py) as separate processes.
 #pragma once
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -154,6 +155,17 @@ inline std::string describe(const Result& r) {
 }
 
 // Waits until `path` exists, up to `timeout`.
+// `bedload run` of a shipped config into dir/name, each of `sets` a --set; the file's path.
+inline std::string run_config(const TempDir& dir, const std::string& scene, const std::string& name,
+                              const std::vector<std::string>& sets = {}) {
+    const std::string out = dir / name;
+    std::vector<std::string> args = {"run", config(scene), "-o", out};
+    for (const std::string& s : sets) args.insert(args.end(), {"--set", s});
+    const Result r = cli(args);
+    EXPECT_EQ(r.exit_code, 0) << describe(r);
+    return out;
+}
+
 inline bool wait_for_file(const std::string& path, std::chrono::milliseconds timeout) {
     const auto end = std::chrono::steady_clock::now() + timeout;
     while (std::chrono::steady_clock::now() < end) {
