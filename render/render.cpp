@@ -200,16 +200,22 @@ void Renderer::add_trail(ParticleView& pv, const FrameBlock& b, std::size_t k, s
     std::reverse(pv.trail.begin(), pv.trail.end());
 }
 
+// Stored particle k of frame f, without its trail.
+ParticleView Renderer::stored_view(const FrameBlock& b, std::size_t f, std::size_t k) const {
+    ParticleView pv;
+    pv.id = data_.ids()[k];
+    const std::size_t i = b.at(f, k);
+    pv.x = b.x[i], pv.y = b.y[i], pv.u = b.u[i], pv.v = b.v[i];
+    return pv;
+}
+
 Snapshot Renderer::stored_snapshot(std::size_t f, const FrameBlock& b, const std::string& letter) {
     Snapshot snap;
     snap.t = data_.times()[f];
     snap.letter = letter;
     const double L = settings_.periodic ? settings_.length : 0.0;
     for (std::size_t k = 0; k < b.m; ++k) {
-        ParticleView pv;
-        pv.id = data_.ids()[k];
-        const std::size_t i = b.at(f, k);
-        pv.x = b.x[i], pv.y = b.y[i], pv.u = b.u[i], pv.v = b.v[i];
+        ParticleView pv = stored_view(b, f, k);
         if (!std::isfinite(pv.x) || !std::isfinite(pv.y)) continue;
         add_trail(pv, b, k, f, L);
         snap.particles.push_back(std::move(pv));
@@ -227,10 +233,8 @@ Snapshot Renderer::interpolated_snapshot(double t, const FrameBlock& b) {
     const double a = next ? std::clamp((t - times[f]) / (times[f + 1] - times[f]), 0.0, 1.0) : 0.0;
     const double L = settings_.periodic ? settings_.length : 0.0;
     for (std::size_t k = 0; k < b.m; ++k) {
-        ParticleView pv;
-        pv.id = data_.ids()[k];
+        ParticleView pv = stored_view(b, f, k);
         const std::size_t i = b.at(f, k);
-        pv.x = b.x[i], pv.y = b.y[i], pv.u = b.u[i], pv.v = b.v[i];
         if (next && a > 0) {
             const std::size_t j = b.at(f + 1, k);
             double dx = b.x[j] - b.x[i];
@@ -266,19 +270,15 @@ Image Renderer::strip(StripLayout* layout_out) {
 
     list_.clear();
     Painter p(list_, *fonts_, ss_);
-    const int width = opt_.width * size_scale_;
-    const std::optional<int> panel =
-        opt_.height ? std::optional<int>(*opt_.height * size_scale_) : std::nullopt;
+    const auto [width, panel] = scaled_size();
     Settings st = settings_;
     fit_view(st, snaps);
     const StripLayout L = layout_strip(p, st, int(frames.size()), width, panel);
     list_.width = L.width * ss_;
     list_.height = L.height * ss_;
     draw_strip(p, L, st, snaps);
-    Image img(L.width, L.height);
-    canvas_->draw(list_, *fonts_, true, ss_, img);
     if (layout_out) *layout_out = L;
-    return img;
+    return draw_list(L.width, L.height);
 }
 
 Image Renderer::frame(double t, FrameLayout* layout_out) {
@@ -291,9 +291,7 @@ Image Renderer::frame(double t, FrameLayout* layout_out) {
     const std::size_t lo = f - std::min<std::size_t>(f, std::size_t(opt_.trails));
     const FrameBlock block = data_.read(lo, f - lo + 1);
     const Snapshot snap = stored_snapshot(f, block, "");
-    const int width = opt_.width * size_scale_;
-    const std::optional<int> height =
-        opt_.height ? std::optional<int>(*opt_.height * size_scale_) : std::nullopt;
+    const auto [width, height] = scaled_size();
     Settings st = settings_;
     fit_view(st, {snap});
     const FrameLayout L = layout_frame(st, width, height);
@@ -302,9 +300,20 @@ Image Renderer::frame(double t, FrameLayout* layout_out) {
     list_.width = L.width * ss_;
     list_.height = L.height * ss_;
     draw_frame(p, L, st, snap);
-    Image img(L.width, L.height);
-    canvas_->draw(list_, *fonts_, true, ss_, img);
     if (layout_out) *layout_out = L;
+    return draw_list(L.width, L.height);
+}
+
+std::pair<int, std::optional<int>> Renderer::scaled_size() const {
+    const int width = opt_.width * size_scale_;
+    const std::optional<int> height =
+        opt_.height ? std::optional<int>(*opt_.height * size_scale_) : std::nullopt;
+    return {width, height};
+}
+
+Image Renderer::draw_list(int width, int height) {
+    Image img(width, height);
+    canvas_->draw(list_, *fonts_, true, ss_, img);
     return img;
 }
 

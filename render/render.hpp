@@ -58,6 +58,11 @@ class Renderer {
 
     Snapshot stored_snapshot(std::size_t frame, const FrameBlock& block, const std::string& letter);
     Snapshot interpolated_snapshot(double t, const FrameBlock& block);
+    // The output's width and (optional) panel height in pixels, at the size scale.
+    std::pair<int, std::optional<int>> scaled_size() const;
+    // The display list drawn into an image of width x height pixels.
+    Image draw_list(int width, int height);
+    ParticleView stored_view(const FrameBlock& b, std::size_t f, std::size_t k) const;
     void add_trail(ParticleView& pv, const FrameBlock& b, std::size_t k, std::size_t newest,
                    double L) const;
 
