@@ -20,7 +20,7 @@ COMPARE_ARCH := portable
 COMPARE_BUILD ?= $(PORTABLE_BUILD)
 endif
 
-.PHONY: all deps build test test-portable compare-cli nightly bench clean FORCE
+.PHONY: all deps build test test-portable compare-cli nightly bench lint clean FORCE
 
 all: pipeline
 	@echo "bedload: report at $(OUT)/report/index.html and $(OUT)/report/report.pdf"
@@ -78,6 +78,10 @@ test-portable:
 bench: $(BIN)
 	@mkdir -p $(OUT)/bench
 	OMP_PROC_BIND=close OMP_PLACES=cores $(BUILD)/bin/bedload_bench --benchmark_out=$(OUT)/bench/bench.json --benchmark_out_format=json
+
+# No function over 120 lines in the code users read (clang-tidy, with the build's flags).
+lint: $(BIN)
+	scripts/lint-function-size $(BUILD) core engine runfile render report app
 
 clean:
 	rm -rf $(BUILD) $(PORTABLE_BUILD) $(OUT)

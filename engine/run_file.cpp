@@ -346,7 +346,7 @@ void RunFileWriter::begin(const Scene& sc, std::size_t n, std::optional<double> 
     m.write_run(sc, length, derived);
     m.create_trajectories(sc, length);
     m.create_events(sc);
-    Statistics probe(sc, 1.0, 1, 1.0);
+    Statistics probe(sc, 1, 1.0);
     m.create_stats(probe.bins());
     if (prerun) m.write_prerun(*prerun, probe.bin_centres_d());
     m.file.flush(H5F_SCOPE_GLOBAL);

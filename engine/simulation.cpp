@@ -47,7 +47,7 @@ Engine::Engine(const Scene& scene, StreamDomain domain, std::size_t n, double le
       periodic_{scene.mode == Mode::group && scene.effects.periodic_x, length},
       dynamics_(select_dynamics(scene)),
       scheduler_(scene, physics_, derived_, domain, all_pairs_broad_phase),
-      stats_(scene, physics_.mass, n, length),
+      stats_(scene, n, length),
       domain_(domain),
       dt_(scene.numerics.dt) {
     state_.resize(n, scene.effects.turbulence, scene.numerics.integrator == IntegratorKind::rk45);

@@ -45,11 +45,10 @@ void BlockSums::add(const BlockSums& o) {
     stops += o.stops;
 }
 
-Statistics::Statistics(const Scene& scene, double mass, std::size_t n, double domain_length)
+Statistics::Statistics(const Scene& scene, std::size_t n, double domain_length)
     : scene_(scene),
       d_(scene.sediment.diameter),
       bin_width_(scene.stats.bin_width_d * scene.sediment.diameter),
-      mass_(mass),
       length_(domain_length),
       u_star_(scene.flow.u_star),
       bins_(std::size_t(std::ceil(scene.stats.max_height_d / scene.stats.bin_width_d - 1e-9))) {

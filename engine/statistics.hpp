@@ -51,7 +51,7 @@ struct Summary {
 
 class Statistics {
   public:
-    Statistics(const Scene& scene, double mass, std::size_t n_particles, double domain_length);
+    Statistics(const Scene& scene, std::size_t n_particles, double domain_length);
 
     std::size_t bins() const { return bins_; }
     std::vector<double> bin_centres_d() const;
@@ -90,7 +90,7 @@ class Statistics {
     int bin_of(double y) const;
 
     const Scene& scene_;
-    double d_, bin_width_, mass_, length_, u_star_;
+    double d_, bin_width_, length_, u_star_;
     std::size_t bins_;
     bool counting_ = false;
     BlockSums block_, total_;

@@ -38,6 +38,9 @@ gtest_discover_tests(bedload_tests TEST_FILTER "-${_slow_filter}" DISCOVERY_TIME
 add_test(NAME Labels.EveryTestHasExactlyOneTier
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_labels.py ${CMAKE_BINARY_DIR})
 set_tests_properties(Labels.EveryTestHasExactlyOneTier PROPERTIES LABELS fast)
+add_test(NAME Style.NoSourceFileOverItsLimit
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_sizes.py ${CMAKE_SOURCE_DIR})
+set_tests_properties(Style.NoSourceFileOverItsLimit PROPERTIES LABELS fast)
 
 # Native against portable (docs/build.md): the other instruction set's CLI, built alone in
 # its own tree by a setup test (a no-op when `make test` has just built it), runs the same
@@ -79,7 +82,7 @@ add_test(NAME ReferenceRuns.TheSameAsTheirDigests
 add_test(NAME ReferenceRuns.AnotherSeedDiffers
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/reference/check-runs ${_portable_cli})
 set_tests_properties(ReferenceRuns.AnotherSeedDiffers PROPERTIES
-  ENVIRONMENT "CHECK_RUNS_EXTRA=--set run.seed=7" WILL_FAIL TRUE)
+  ENVIRONMENT "CHECK_RUNS_EXTRA=--set run.seed=7" PASS_REGULAR_EXPRESSION "table1_group_paper_1t differs from its reference")
 set_tests_properties(ReferenceRuns.TheSameAsTheirDigests ReferenceRuns.AnotherSeedDiffers
   PROPERTIES TIMEOUT 600 LABELS slow)
 if(NOT BEDLOAD_ARCH STREQUAL "portable")

@@ -20,8 +20,7 @@ TEST(RunFileWide, FramesWiderThanAChunkAreWrittenAndRead) {
     const Scene s = fixture::table1_group(int(n));
     const test::TempDir dir;
     const std::string path = dir / "wide.h5";
-    const Physics p(s);
-    Statistics stats(s, p.mass, n, *s.domain.length);
+    Statistics stats(s, n, *s.domain.length);
     ParticleArrays st;
     st.resize(n);
     for (std::size_t i = 0; i < n; ++i) {

@@ -190,8 +190,7 @@ TEST(StorageOrder, RunFileFramesNameParticlesByNumberWhateverTheirSlots) {
         RunFileWriter w(path);
         w.begin(s, n, s.domain.length, nullptr, derive(s));
         w.frame(0.0, st);
-        const Physics p(s);
-        w.block(Statistics(s, p.mass, n, 1.0), 1);
+        w.block(Statistics(s, n, 1.0), 1);
         part = w.part_path();
     }
     RunFileReader r(part);
