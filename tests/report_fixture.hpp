@@ -30,6 +30,7 @@
 #include "report/plots.hpp"
 #include "report/svg.hpp"
 #include "report/util.hpp"
+#include "tests/test_util.hpp"
 
 namespace bedload::report_test {
 
@@ -45,10 +46,7 @@ struct Result {
 };
 
 inline std::string slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
+    return test::read_text(p.string());
 }
 
 // Runs a shell command, capturing stdout and stderr apart.
