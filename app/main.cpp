@@ -9,9 +9,11 @@
 #include "app/commands.hpp"
 #include "core/child_process.hpp"
 #include "core/version.hpp"
+#include "engine/openmp_wait.hpp"
 #include "runfile/writing.hpp"
 
 int main(int argc, char** argv) {
+    bedload::use_short_openmp_wait(argv);
     bedload::end_with_parent_if_asked();
     CLI::App app{
         "bedload: bed-load particles as a granular material (Gotoh, Tsujimoto & Nakagawa)"};

@@ -48,7 +48,7 @@ hsize_t trajectory_chunk_rows(const Scene& sc, hsize_t width) {
     return best;
 }
 
-constexpr hsize_t kEventChunkRows = 16384;
+constexpr hsize_t kEventChunkRows = 4096;  // Series' cap (docs/performance.md)
 
 }  // namespace
 
