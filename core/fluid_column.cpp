@@ -12,7 +12,9 @@ FluidColumn::FluidColumn(const Physics& p, double bin_width, double top, double 
       averaging_(averaging) {
     flow_.origin = p.flow.origin;
     flow_.bottom = p.flow.origin + p.flow.roughness / 30.0;
+    flow_.width = bin_width;
     flow_.inv_width = 1.0 / bin_width;
+    flow_.roughness = p.flow.roughness;
     const auto n = std::size_t(std::max(1.0, std::ceil((top - flow_.bottom) / bin_width)));
     flow_.last = double(n - 1);
     averaged_.assign(n, 0.0);
@@ -20,14 +22,8 @@ FluidColumn::FluidColumn(const Physics& p, double bin_width, double top, double 
     grains_.assign(n, 0.0);
     level_.assign(n, 0.0);
     slope_.assign(n, 0.0);
-    scale_.assign(n, 0.0);
-    // 30 (y_k - y0): the lowest bin's is ks itself, so that U there is the log law's
-    // 30 (y - y0) / ks operation for operation.
-    scale_[0] = p.flow.roughness;
-    for (std::size_t k = 1; k < n; ++k) scale_[k] = 30.0 * (edge(k) - flow_.origin);
     flow_.level = level_.data();
     flow_.slope = slope_.data();
-    flow_.scale = scale_.data();
     rebuild();
 }
 
@@ -59,7 +55,7 @@ std::size_t FluidColumn::rebuild() {
     // U at each lower edge: the law of the bin below, at its top (the lookup's operations).
     level_[0] = 0.0;
     for (std::size_t k = 1; k < n; ++k) {
-        const double arg = 30.0 * (edge(k) - flow_.origin) / scale_[k - 1];
+        const double arg = 30.0 * (edge(k) - flow_.origin) / flow_.scale(int(k) - 1);
         level_[k] = level_[k - 1] + slope_[k - 1] * std::log(std::max(arg, 1.0));
     }
     return clipped;

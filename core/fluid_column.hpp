@@ -22,18 +22,29 @@ struct Physics;
 struct ColumnFlow {
     double origin = 0;              // y0 [m]
     double bottom = 0;              // the no-slip level y0 + ks/30 [m]
+    double width = 1;               // bin width [m]
     double inv_width = 1;           // 1 / bin width [1/m]
     double last = 0;                // the top bin's index (heights above it use its law)
+    double roughness = 1;           // ks [m]
     const double* level = nullptr;  // U at each bin's lower edge [m/s]
     const double* slope = nullptr;  // sqrt(tau_f / rho) / kappa per bin [m/s]
-    const double* scale = nullptr;  // 30 (y_k - y0) per bin: ks in the lowest one [m]
 
-    // U(y): one bin index, three loads and the log law's arithmetic. Below the no-slip
+    // The lower edge y_k of bin k [m].
+    [[gnu::always_inline]] double edge(int k) const { return bottom + double(k) * width; }
+    // 30 (y_k - y0), computed rather than loaded (a third table would be a third gather
+    // in the vector kernel); the lowest bin's is ks itself, so that U there is the log
+    // law's 30 (y - y0) / ks operation for operation.
+    [[gnu::always_inline]] double scale(int k) const {
+        const double above = 30.0 * (edge(k) - origin);
+        return k == 0 ? roughness : above;
+    }
+
+    // U(y): one bin index, two loads and the log law's arithmetic. Below the no-slip
     // level the argument of the log is below 1 and U = 0, as in the log law.
     [[gnu::always_inline]] double velocity(double y) const {
         const double t = std::min(std::max((y - bottom) * inv_width, 0.0), last);
         const int k = int(t);
-        const double arg = 30.0 * (y - origin) / scale[k];
+        const double arg = 30.0 * (y - origin) / scale(k);
         return level[k] + slope[k] * std::log(std::max(arg, 1.0));
     }
 };
@@ -49,8 +60,8 @@ class FluidColumn {
     const ColumnFlow& flow() const { return flow_; }
     std::size_t bins() const { return slope_.size(); }
     double bin_width() const { return width_; }
-    double edge(std::size_t k) const { return flow_.bottom + double(k) * width_; }  // [m]
-    double centre(std::size_t k) const { return edge(k) + 0.5 * width_; }           // [m]
+    double edge(std::size_t k) const { return flow_.edge(int(k)); }        // [m]
+    double centre(std::size_t k) const { return edge(k) + 0.5 * width_; }  // [m]
 
     // Averages the grains' stress per bin, `taken` [Pa] (what the grains in each bin took
     // from the fluid over the last interval, per unit time and bed area), into the column:
@@ -83,7 +94,7 @@ class FluidColumn {
     double rho_, u_star_, kappa_, width_, averaging_;
     std::vector<double> averaged_;  // tau_bar per bin: the stress the grains in it take [Pa]
     std::vector<double> fluid_, grains_;
-    std::vector<double> level_, slope_, scale_;
+    std::vector<double> level_, slope_;
     ColumnFlow flow_;
 };
 

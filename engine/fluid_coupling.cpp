@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "core/simd_math.hpp"
 #include "engine/parallel.hpp"
 
 namespace bedload {
@@ -56,8 +57,8 @@ FluidCoupling::FluidCoupling(const Scene& scene, const Physics& p, double length
     column_ = std::make_unique<FluidColumn>(p, scene.fluid.bin_width_d * p.d,
                                             scene.stats.max_height_d * p.d, averaging_);
     bins_ = column_->bins();
-    stride_ = (bins_ + 7) / 8 * 8;  // a thread's row on lines of its own
-    thread_bins_.assign(std::size_t(max_threads()) * stride_, 0);
+    stride_ = (bins_ + 7) / 8 * 8;  // a row on cache lines of its own
+    thread_bins_.assign(std::size_t(max_threads()) * kRowsPerThread * stride_, 0);
     pending_.assign(bins_, 0.0);
     start_block(block_);
     start_block(total_);
@@ -76,14 +77,35 @@ std::size_t FluidCoupling::bin_of(double y) const {
     return std::size_t(t);
 }
 
+// Tile by tile: each grain's bin and quanta first, in a loop without branches or stores
+// to the bins (the compiler's vector loop), then the sums, which go to the thread's rows
+// in turn, so that consecutive grains in one bin do not each wait for the last one's store.
 void FluidCoupling::add_impulses(const ParticleArrays& s, std::size_t first, std::size_t last) {
     const auto t = std::size_t(thread_id());
-    if (thread_bins_.size() < (t + 1) * stride_) return;  // (never: sized for every thread)
-    std::int64_t* bins = &thread_bins_[t * stride_];
-    for (std::size_t i = first; i < last; ++i) {
-        if (s.resting[i]) continue;
-        const double quanta = std::floor(mass_ * (s.u_end[i] - s.u[i]) * inv_quantum_ + 0.5);
-        bins[bin_of(s.y[i])] += std::int64_t(quanta);
+    const std::size_t row_values = kRowsPerThread * stride_;
+    if (thread_bins_.size() < (t + 1) * row_values) return;  // (never: sized for every thread)
+    std::int64_t* rows = &thread_bins_[t * row_values];
+    const ColumnFlow& f = column_->flow();
+    const double mass = mass_, inv_quantum = inv_quantum_, bottom = f.bottom;
+    const double inv_width = f.inv_width, top_bin = f.last;
+    const std::size_t stride = stride_;
+    constexpr std::size_t kTile = 256;
+    alignas(64) std::int32_t bin[kTile];
+    alignas(64) double quanta[kTile];
+    for (std::size_t o = first; o < last; o += kTile) {
+        const std::size_t m = std::min(kTile, last - o);
+        const double* __restrict u = &s.u[o];
+        const double* __restrict u_end = &s.u_end[o];
+        const double* __restrict y = &s.y[o];
+        const std::uint8_t* __restrict resting = &s.resting[o];
+#pragma omp simd simdlen(kSimdLanes)
+        for (std::size_t k = 0; k < m; ++k) {
+            const double moving = 1.0 - double(resting[k]);  // 1 or 0: a resting grain takes none
+            quanta[k] = moving * std::nearbyint(mass * (u_end[k] - u[k]) * inv_quantum);
+            bin[k] = std::int32_t(std::min(std::max((y[k] - bottom) * inv_width, 0.0), top_bin));
+        }
+        for (std::size_t k = 0; k < m; ++k)
+            rows[(k % kRowsPerThread) * stride + std::size_t(bin[k])] += std::int64_t(quanta[k]);
     }
 }
 
@@ -110,12 +132,12 @@ void FluidCoupling::on_events(const std::vector<Event>& events, bool counting) {
 
 bool FluidCoupling::end_step(bool counting) {
     double step_impulse = 0.0;
-    const std::size_t threads = thread_bins_.size() / stride_;
+    const std::size_t rows = thread_bins_.size() / stride_;
     for (std::size_t k = 0; k < bins_; ++k) {
         std::int64_t quanta = 0;  // integers: the sum is the same in any order
-        for (std::size_t t = 0; t < threads; ++t) {
-            quanta += thread_bins_[t * stride_ + k];
-            thread_bins_[t * stride_ + k] = 0;
+        for (std::size_t r = 0; r < rows; ++r) {
+            quanta += thread_bins_[r * stride_ + k];
+            thread_bins_[r * stride_ + k] = 0;
         }
         const double impulse = double(quanta) * quantum_;
         pending_[k] += impulse;

@@ -78,7 +78,7 @@ class FluidCoupling {
     // The part of a grain's impulse that a contact left unapplied (the straight path after
     // it): du per unit mass, at start height y.
     void remove_impulse(double y, double du) {
-        const double quanta = std::floor(mass_ * du * inv_quantum_ + 0.5);
+        const double quanta = std::nearbyint(mass_ * du * inv_quantum_);
         thread_bins_[bin_of(y)] -= std::int64_t(quanta);
     }
     // The bed's streamwise exchange in this step's events (after the contacts).
@@ -117,9 +117,11 @@ class FluidCoupling {
     int update_steps_;
     double relaxation_s_, averaging_;
     std::unique_ptr<FluidColumn> column_;
+    // Per thread, kRowsPerThread rows of this step's quanta per bin (add_impulses).
+    static constexpr std::size_t kRowsPerThread = 4;
     std::size_t bins_, stride_;
-    std::vector<std::int64_t> thread_bins_;  // per thread: this step's quanta per bin
-    std::vector<double> pending_;            // impulse per bin since the last update [N s]
+    std::vector<std::int64_t> thread_bins_;
+    std::vector<double> pending_;  // impulse per bin since the last update [N s]
     std::uint32_t steps_pending_ = 0;
     FluidBlock block_, total_;
     std::vector<FluidBlock> blocks_;
