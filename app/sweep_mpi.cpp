@@ -7,6 +7,7 @@
 #define MPICH_SKIP_MPICXX 1
 #include <mpi.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <stdexcept>
@@ -23,6 +24,23 @@ constexpr int kDone = 3;     // worker -> 0: [-1, then (task, status, wall)...]
 void nap() {
     std::this_thread::sleep_for(std::chrono::microseconds(500));
 }
+
+// Rank 0's naps between its polls (of its own runs, and of the other ranks) while nothing
+// happens: from 500 us, twice as long after each idle poll, up to 20 ms, and short again
+// once something happened. A rank waiting for work waits at most that long (runs of a
+// sweep take seconds), and rank 0's own run is not woken 2000 times a second by its
+// coordinator: on these machines each wake-up costs the run it shares a core with.
+class Backoff {
+  public:
+    void idle() {
+        std::this_thread::sleep_for(nap_);
+        nap_ = std::min(2 * nap_, std::chrono::microseconds(20000));
+    }
+    void busy() { nap_ = std::chrono::microseconds(500); }
+
+  private:
+    std::chrono::microseconds nap_{500};
+};
 
 // Completes `req` without spinning: MPI_Test with short sleeps.
 void idle_wait(MPI_Request& req) {
@@ -58,6 +76,7 @@ std::vector<ChildResult> coordinate(const MpiWorld& world, ChildSlots& slots,
     std::vector<ChildResult> results(runs.size());
     std::size_t next = 0;
     int workers_left = world.size - 1;
+    Backoff backoff;
     while (workers_left > 0 || next < pending.size() || !slots.idle()) {
         bool busy = false;
         for (; next < pending.size() && slots.free(); ++next)
@@ -81,7 +100,10 @@ std::vector<ChildResult> coordinate(const MpiWorld& world, ChildSlots& slots,
             MPI_Send(give.data(), int(give.size()), MPI_LONG, st.MPI_SOURCE, kAssign,
                      MPI_COMM_WORLD);
         }
-        if (!busy) nap();
+        if (busy)
+            backoff.busy();
+        else
+            backoff.idle();
     }
     return results;
 }

@@ -373,19 +373,6 @@ std::uint64_t start_state(const Scene& sc, const std::optional<Prerun>& prerun,
     return control.resume->header().steps;
 }
 
-// A statistics block ends at t: closes it and says whether the run has converged. A pick-up
-// run counts from the block at which N has settled, and its convergence test includes N.
-bool end_block(Engine& engine, double t) {
-    PickupSource* const pickup = engine.pickup();
-    if (!pickup) return engine.statistics().end_block();
-    const Scene::Run& run = engine.scene().run;
-    if (!pickup->counting()) {
-        pickup->block_settles(t, run.convergence_tol);
-        return false;
-    }
-    return engine.statistics().end_block(pickup->end_block());
-}
-
 std::string below_threshold_note(const PickupSource& p) {
     return fmt::format(
         "tau* = {:.4g} is at or below the pick-up threshold k2 tau*_c = {:.4g}: no grain is "
@@ -423,6 +410,17 @@ void checkpoint_after_flush(CheckpointWriter& checkpoints, const std::string& ef
 }
 
 }  // namespace
+
+bool end_statistics_block(Engine& engine, double t) {
+    PickupSource* const pickup = engine.pickup();
+    if (!pickup) return engine.statistics().end_block();
+    const Scene::Run& run = engine.scene().run;
+    if (!pickup->counting()) {
+        pickup->block_settles(t, run.convergence_tol);
+        return false;
+    }
+    return engine.statistics().end_block(pickup->end_block());
+}
 
 RunOutcome simulate(const Scene& scene, OutputWriter* writer, const RunControl& control) {
     const auto wall0 = Clock::now();
@@ -492,7 +490,7 @@ RunOutcome simulate(const Scene& scene, OutputWriter* writer, const RunControl& 
             }
             if (plan.block_ends(done)) {
                 if (engine.fluid()) engine.fluid()->end_block();
-                const bool converged = end_block(engine, t);
+                const bool converged = end_statistics_block(engine, t);
                 bool flushed = false;
                 if (writer) {
                     const auto t0 = Clock::now();

@@ -177,6 +177,11 @@ Scene resolve_scene(const Scene& scene, std::optional<Prerun>& prerun,
 std::vector<InitialState> place_group(const Scene& scene, const Prerun& prerun, std::uint64_t seed);
 void start_particles(const Scene& scene, const Prerun* prerun, Engine& engine);
 
+// A statistics block of `engine` ends at t: closes it and says whether the run has
+// converged. A pick-up run counts from the block at which N has settled, and its
+// convergence test includes N.
+bool end_statistics_block(Engine& engine, double t);
+
 // The whole run; writes to `writer` when given. Throws on failure.
 RunOutcome simulate(const Scene& scene, OutputWriter* writer, const RunControl& control = {});
 

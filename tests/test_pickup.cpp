@@ -15,6 +15,7 @@
 #include "engine/parallel.hpp"
 #include "engine/simulation.hpp"
 #include "test_util.hpp"
+#include "tests/run_steps.hpp"
 
 using namespace bedload;
 
@@ -48,20 +49,7 @@ PickupResult run_pickup(const Scene& scene) {
     Engine e(eff, StreamDomain::particle, std::size_t(eff.particles.max_count), *eff.domain.length);
     e.start_pickup(bed_shear_stress(eff));
     PickupSource& p = *e.pickup();
-    const double dt = eff.numerics.dt;
-    const auto steps = std::uint64_t(std::llround(eff.run.t_end / dt));
-    const auto spin = std::uint64_t(std::llround(eff.run.spin_up / dt));
-    const auto block = std::uint64_t(std::llround(eff.run.block / dt));
-    for (std::uint64_t k = 0; k < steps; ++k) {
-        e.step(k, p.counting());
-        const std::uint64_t done = k + 1;
-        if (done > spin && (done - spin) % block == 0) {
-            if (!p.counting())
-                p.block_settles(double(done) * dt, eff.run.convergence_tol);
-            else
-                e.statistics().end_block(p.end_block());
-        }
-    }
+    test::step_as_run(e, eff);
     r.ids = p.ids_issued();
     r.mean_n = p.total().mean_n();
     r.mean_n_se = p.mean_n_stderr();

@@ -16,6 +16,7 @@
 #include "engine/parallel.hpp"
 #include "engine/simulation.hpp"
 #include "test_util.hpp"
+#include "tests/run_steps.hpp"
 
 using namespace bedload;
 
@@ -51,20 +52,7 @@ CoupledPickup run(const Scene& scene) {
     CoupledPickup r;
     r.clear_water_tau_star = p.tau_star();
     r.clear_water_rate = p.rate_per_length();
-    const double dt = eff.numerics.dt;
-    const auto steps = std::uint64_t(std::llround(eff.run.t_end / dt));
-    const auto spin = std::uint64_t(std::llround(eff.run.spin_up / dt));
-    const auto block = std::uint64_t(std::llround(eff.run.block / dt));
-    for (std::uint64_t k = 0; k < steps; ++k) {
-        e.step(k, p.counting());
-        const std::uint64_t done = k + 1;
-        if (done > spin && (done - spin) % block == 0) {
-            if (!p.counting())
-                p.block_settles(double(done) * dt, eff.run.convergence_tol);
-            else
-                e.statistics().end_block(p.end_block());
-        }
-    }
+    test::step_as_run(e, eff);
     r.tau_star = p.tau_star();
     r.pickup_u = p.pickup_u();
     if (const FluidCoupling* f = e.fluid()) {

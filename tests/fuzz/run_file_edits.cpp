@@ -154,11 +154,17 @@ void replace_dataset(hid_t file, const std::string& path, Program& p) {
 // null dataspace (tests/fuzz/hdf5_defects/): no attribute is written in the program after
 // that. The reader still meets the null-space attribute, and attributes written before it.
 bool null_space_attribute_made = false;
+// It also overflows a heap buffer (H5Awrite, in H5O__attr_write) when an attribute deleted
+// and made anew with a larger type is written again through a conversion
+// (tests/fuzz/hdf5_defects/): once an attribute is made anew, change_attribute_value
+// writes none. The new attribute's own values are written as it is made.
+bool attribute_made_anew = false;
 
 void replace_attribute(hid_t file, const std::string& object, const std::string& name, Program& p) {
     H5Adelete_by_name(file, object.c_str(), name.c_str(), H5P_DEFAULT);
     const hid_t type = any_type(p), space = any_space(p);
     if (H5Sget_simple_extent_type(space) == H5S_NULL) null_space_attribute_made = true;
+    attribute_made_anew = true;
     const hid_t a = H5Acreate_by_name(file, object.c_str(), name.c_str(), type, space, H5P_DEFAULT,
                                       H5P_DEFAULT, H5P_DEFAULT);
     std::vector<char> bytes;
@@ -202,7 +208,7 @@ void change_dataset_value(hid_t file, const std::string& path, Program& p) {
 
 void change_attribute_value(hid_t file, const std::string& object, const std::string& name,
                             Program& p) {
-    if (null_space_attribute_made) return;
+    if (null_space_attribute_made || attribute_made_anew) return;
     const hid_t a = H5Aopen_by_name(file, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT);
     if (a < 0) return;
     const hid_t type = H5Aget_type(a), space = H5Aget_space(a);
@@ -314,6 +320,7 @@ void edit_image(const SeedFile& seed, Program& program, std::vector<char>& image
                 std::set<std::string>& edited, int most_edits) {
     edited.clear();
     null_space_attribute_made = false;
+    attribute_made_anew = false;
     static ImageMemory memory;
     const hid_t file = open_image(seed.image, memory);
     if (file < 0) {

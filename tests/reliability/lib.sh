@@ -50,3 +50,22 @@ fail() {
 one_line() {
   [ "$(wc -l <"$1")" -eq 1 ] || { cat "$1"; fail "expected a one-line error, got the above"; }
 }
+
+# Those of the processes PIDS... still running (a zombie has ended), one a line.
+still_running() {
+  local p state
+  for p in "$@"; do
+    state="$(awk '{print $3}' "/proc/$p/stat" 2>/dev/null || true)"
+    if [ -n "$state" ] && [ "$state" != Z ]; then echo "$p"; fi
+  done
+}
+
+# Waits up to 10 s for the processes PIDS... to end; prints those still running then.
+wait_ended() {
+  local _
+  for _ in $(seq 100); do
+    [ -z "$(still_running "$@")" ] && break
+    sleep 0.1
+  done
+  still_running "$@"
+}

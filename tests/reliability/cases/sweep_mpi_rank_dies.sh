@@ -3,6 +3,7 @@
 # seconds with a non-zero status (no rank waits for it forever), the runs the killed rank
 # started end with it (none is left holding its output's lock), no sweep.h5 claims to be
 # complete, and the sweep started again at once (its runs made short) finishes.
+. "$SOURCE/tests/reliability/lib.sh"
 sweep_file() {  # sweep_file T_END MIN_BLOCKS
   cat <<YAML
 sweep: k
@@ -39,15 +40,7 @@ fi
 wait "$launcher" || status=$?
 [ "$status" -ne 0 ] || { echo "the sweep exited 0 after a rank died"; cat log.txt; exit 1; }
 grep -q 'rank 1' log.txt || { echo "the failure does not name the rank:"; cat log.txt; exit 1; }
-running() {  # the killed rank's runs still going (a zombie has ended)
-  for p in $runs; do
-    state="$(awk '{print $3}' "/proc/$p/stat" 2>/dev/null || true)"
-    [ -n "$state" ] && [ "$state" != Z ] && echo "$p"
-  done
-  true
-}
-for _ in $(seq 100); do [ -z "$(running)" ] && break; sleep 0.1; done
-left="$(running)"
+left="$(wait_ended $runs)"
 [ -z "$left" ] || { echo "runs $(echo $left) outlived their killed rank by 10 s"; kill $left; exit 1; }
 [ ! -e out/sweep.h5 ] || { echo "sweep.h5 written although a rank died"; exit 1; }
 "${mpi[@]}" short.yaml -o out > resume.txt 2>&1 || { cat resume.txt; exit 1; }

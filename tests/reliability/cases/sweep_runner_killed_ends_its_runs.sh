@@ -2,6 +2,7 @@
 # A sweep's runner killed outright (SIGKILL: it has no chance to stop its runs): the runs it
 # started end within seconds too, each keeping a readable .part, and none is left holding
 # its output's lock, so that the sweep started again at once runs every point.
+. "$SOURCE/tests/reliability/lib.sh"
 sweep_file() {  # sweep_file T_END MIN_BLOCKS
   cat <<YAML
 sweep: k
@@ -25,15 +26,7 @@ done
 [ "$(echo $runs | wc -w)" -eq 2 ] || { echo "the sweep never had two runs going"; kill "$runner"; exit 1; }
 kill -9 "$runner"
 wait "$runner" || true
-running() {  # the runs still going (a zombie has ended)
-  for p in $runs; do
-    state="$(awk '{print $3}' "/proc/$p/stat" 2>/dev/null || true)"
-    [ -n "$state" ] && [ "$state" != Z ] && echo "$p"
-  done
-  true
-}
-for _ in $(seq 100); do [ -z "$(running)" ] && break; sleep 0.1; done
-left="$(running)"
+left="$(wait_ended $runs)"
 if [ -n "$left" ]; then
   echo "runs $(echo $left) outlived their killed runner by 10 s"
   kill $left
