@@ -6,11 +6,12 @@
 #
 # Left out, because a sanitizer changes what they measure: the generated-code tests (they read
 # the vector code the compiler emits, which instrumentation changes), the timing test (a wall
-# clock bound on a refused run) and the memory test (peak RSS against the prediction: ASan's
+# clock bound on a refused run), the output-cost test (predicted time shares: instrumentation
+# slows our code, not libhdf5) and the memory test (peak RSS against the prediction: ASan's
 # shadow and quarantine are RSS); docs/build.md says why. Leaks are suppressed by library
 # name only: tests/sanitize/lsan.supp.
 SANITIZE_BUILD ?= build-sanitize
-SANITIZE_EXCLUDED := ^(GeneratedCode\.VectorLoopsStayVector|GeneratedCode\.EveryOmpSimdLoopIsVectorised|Kernels\.TheStepCallsTheVectorLogForEveryParticle|CliOutput\.UnwritablePathFailsBeforeTheRunStarts|Reliability\.memory_prediction_matches_rss)$$
+SANITIZE_EXCLUDED := ^(GeneratedCode\.VectorLoopsStayVector|GeneratedCode\.EveryOmpSimdLoopIsVectorised|Kernels\.TheStepCallsTheVectorLogForEveryParticle|CliOutput\.UnwritablePathFailsBeforeTheRunStarts|Reliability\.memory_prediction_matches_rss|Reliability\.validate_predicts_output_cost)$$
 SANITIZE_SELECTED := ^(Reliability\.|HardCases\.|Cases/HardCaseSuite\.)
 # Every report ends the process that made it; leaks are reported at exit. The ranks that
 # mpirun starts unwind allocation stacks in full (fast_unwind_on_malloc=0, passed on by
