@@ -5,11 +5,7 @@
 namespace bedload {
 
 FluidColumn::FluidColumn(const Physics& p, double bin_width, double top, double averaging)
-    : rho_(p.rho),
-      u_star_(p.flow.u_star),
-      kappa_(p.flow.kappa),
-      width_(bin_width),
-      averaging_(averaging) {
+    : rho_(p.rho), u_star_(p.flow.u_star), kappa_(p.flow.kappa), averaging_(averaging) {
     flow_.origin = p.flow.origin;
     flow_.bottom = p.flow.origin + p.flow.roughness / 30.0;
     flow_.width = bin_width;
@@ -20,9 +16,9 @@ FluidColumn::FluidColumn(const Physics& p, double bin_width, double top, double 
     averaged_.assign(n, 0.0);
     fluid_.assign(n, 0.0);
     grains_.assign(n, 0.0);
-    level_.assign(n, 0.0);
+    offset_.assign(n, 0.0);
     slope_.assign(n, 0.0);
-    flow_.level = level_.data();
+    flow_.offset = offset_.data();
     flow_.slope = slope_.data();
     rebuild();
 }
@@ -52,12 +48,11 @@ std::size_t FluidColumn::rebuild() {
         fluid_[k] = rho_ * kept;
         slope_[k] = std::sqrt(kept) / kappa_;
     }
-    // U at each lower edge: the law of the bin below, at its top (the lookup's operations).
-    level_[0] = 0.0;
-    for (std::size_t k = 1; k < n; ++k) {
-        const double arg = 30.0 * (edge(k) - flow_.origin) / flow_.scale(int(k) - 1);
-        level_[k] = level_[k - 1] + slope_[k - 1] * std::log(std::max(arg, 1.0));
-    }
+    // U continuous at each lower edge: offset_k + slope_k Lambda_k = offset_k-1 +
+    // slope_k-1 Lambda_k. The lowest bin starts at the no-slip level, where Lambda = 0.
+    offset_[0] = 0.0;
+    for (std::size_t k = 1; k < n; ++k)
+        offset_[k] = offset_[k - 1] + (slope_[k - 1] - slope_[k]) * flow_.log_height(edge(k));
     return clipped;
 }
 
@@ -68,8 +63,11 @@ double FluidColumn::fluid_shear_at_bed() const {
 }
 
 std::vector<double> FluidColumn::edge_velocities() const {
-    std::vector<double> out(level_.begin(), level_.end());
-    out.push_back(flow_.velocity(edge(bins())));
+    // Each lower edge by its own bin's law, the top by the top bin's.
+    std::vector<double> out;
+    for (std::size_t k = 0; k < bins(); ++k)
+        out.push_back(offset_[k] + slope_[k] * flow_.log_height(edge(k)));
+    out.push_back(offset_[bins() - 1] + slope_[bins() - 1] * flow_.log_height(edge(bins())));
     return out;
 }
 

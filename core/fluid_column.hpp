@@ -7,7 +7,7 @@
 // (dU/dy)^2, integrated exactly over each bin with tau_f held at the bin's middle value:
 //   U(y) = U_k + sqrt(tau_f,k / rho) / kappa ln((y - y0) / (y_k - y0)),
 // from U = 0 at the no-slip level y0 + ks/30. With tau_p = 0 this is the log law of
-// core/flow.hpp, in its lowest bin bit for bit.
+// core/flow.hpp bit for bit.
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -19,33 +19,36 @@ namespace bedload {
 struct Physics;
 
 // What a grain's forces look U up in: a view of the column (its arrays are the column's).
+// Each bin's law is written against the log law's own log, Lambda(y) = ln(30 (y - y0) / ks):
+//   U(y) = offset_k + slope_k Lambda(y),   offset_k = U_k - slope_k Lambda(y_k),
+// which is the closure's form above, so that the lookup is the log law's arithmetic (one
+// division by ks, one log) and a bin index with two loads. With tau_p = 0 every slope is
+// u*/kappa and every offset 0: the column is the log law bit for bit.
 struct ColumnFlow {
-    double origin = 0;              // y0 [m]
-    double bottom = 0;              // the no-slip level y0 + ks/30 [m]
-    double width = 1;               // bin width [m]
-    double inv_width = 1;           // 1 / bin width [1/m]
-    double last = 0;                // the top bin's index (heights above it use its law)
-    double roughness = 1;           // ks [m]
-    const double* level = nullptr;  // U at each bin's lower edge [m/s]
-    const double* slope = nullptr;  // sqrt(tau_f / rho) / kappa per bin [m/s]
+    double origin = 0;               // y0 [m]
+    double bottom = 0;               // the no-slip level y0 + ks/30 [m]
+    double width = 1;                // bin width [m]
+    double inv_width = 1;            // 1 / bin width [1/m]
+    double last = 0;                 // the top bin's index (heights above it use its law)
+    double roughness = 1;            // ks [m]
+    const double* offset = nullptr;  // offset_k per bin [m/s]
+    const double* slope = nullptr;   // sqrt(tau_f / rho) / kappa per bin [m/s]
 
     // The lower edge y_k of bin k [m].
     [[gnu::always_inline]] double edge(int k) const { return bottom + double(k) * width; }
-    // 30 (y_k - y0), computed rather than loaded (a third table would be a third gather
-    // in the vector kernel); the lowest bin's is ks itself, so that U there is the log
-    // law's 30 (y - y0) / ks operation for operation.
-    [[gnu::always_inline]] double scale(int k) const {
-        const double above = 30.0 * (edge(k) - origin);
-        return k == 0 ? roughness : above;
+    // The bin of height y: below the no-slip level the lowest, above the column the top.
+    [[gnu::always_inline]] int bin(double y) const {
+        return int(std::min(std::max((y - bottom) * inv_width, 0.0), last));
     }
-
-    // U(y): one bin index, two loads and the log law's arithmetic. Below the no-slip
-    // level the argument of the log is below 1 and U = 0, as in the log law.
+    // Lambda(y), as the log law computes it: 0 below the no-slip level (ln 1).
+    [[gnu::always_inline]] double log_height(double y) const {
+        const double arg = 30.0 * (y - origin) / roughness;
+        return std::log(std::max(arg, 1.0));
+    }
+    // U(y). Below the no-slip level Lambda = 0 and the lowest bin's offset is 0: U = 0.
     [[gnu::always_inline]] double velocity(double y) const {
-        const double t = std::min(std::max((y - bottom) * inv_width, 0.0), last);
-        const int k = int(t);
-        const double arg = 30.0 * (y - origin) / scale(k);
-        return level[k] + slope[k] * std::log(std::max(arg, 1.0));
+        const int k = bin(y);
+        return offset[k] + slope[k] * log_height(y);
     }
 };
 
@@ -59,9 +62,9 @@ class FluidColumn {
 
     const ColumnFlow& flow() const { return flow_; }
     std::size_t bins() const { return slope_.size(); }
-    double bin_width() const { return width_; }
-    double edge(std::size_t k) const { return flow_.edge(int(k)); }        // [m]
-    double centre(std::size_t k) const { return edge(k) + 0.5 * width_; }  // [m]
+    double bin_width() const { return flow_.width; }
+    double edge(std::size_t k) const { return flow_.edge(int(k)); }             // [m]
+    double centre(std::size_t k) const { return edge(k) + 0.5 * flow_.width; }  // [m]
 
     // Averages the grains' stress per bin, `taken` [Pa] (what the grains in each bin took
     // from the fluid over the last interval, per unit time and bed area), into the column:
@@ -91,10 +94,10 @@ class FluidColumn {
   private:
     std::size_t rebuild();
 
-    double rho_, u_star_, kappa_, width_, averaging_;
+    double rho_, u_star_, kappa_, averaging_;
     std::vector<double> averaged_;  // tau_bar per bin: the stress the grains in it take [Pa]
     std::vector<double> fluid_, grains_;
-    std::vector<double> level_, slope_;
+    std::vector<double> offset_, slope_;
     ColumnFlow flow_;
 };
 

@@ -71,12 +71,6 @@ void FluidCoupling::start_block(FluidBlock& b) const {
     b.tau_grains.assign(bins_, 0.0);
 }
 
-std::size_t FluidCoupling::bin_of(double y) const {
-    const ColumnFlow& f = column_->flow();
-    const double t = std::min(std::max((y - f.bottom) * f.inv_width, 0.0), f.last);
-    return std::size_t(t);
-}
-
 // Tile by tile: each grain's bin and quanta first, in a loop without branches or stores
 // to the bins (the compiler's vector loop), then the sums, which go to the thread's rows
 // in turn, so that consecutive grains in one bin do not each wait for the last one's store.
@@ -85,9 +79,8 @@ void FluidCoupling::add_impulses(const ParticleArrays& s, std::size_t first, std
     const std::size_t row_values = kRowsPerThread * stride_;
     if (thread_bins_.size() < (t + 1) * row_values) return;  // (never: sized for every thread)
     std::int64_t* rows = &thread_bins_[t * row_values];
-    const ColumnFlow& f = column_->flow();
-    const double mass = mass_, inv_quantum = inv_quantum_, bottom = f.bottom;
-    const double inv_width = f.inv_width, top_bin = f.last;
+    const ColumnFlow f = column_->flow();  // a copy: the vector loop keeps it in registers
+    const double mass = mass_, inv_quantum = inv_quantum_;
     const std::size_t stride = stride_;
     constexpr std::size_t kTile = 256;
     alignas(64) std::int32_t bin[kTile];
@@ -102,7 +95,7 @@ void FluidCoupling::add_impulses(const ParticleArrays& s, std::size_t first, std
         for (std::size_t k = 0; k < m; ++k) {
             const double moving = 1.0 - double(resting[k]);  // 1 or 0: a resting grain takes none
             quanta[k] = moving * std::nearbyint(mass * (u_end[k] - u[k]) * inv_quantum);
-            bin[k] = std::int32_t(std::min(std::max((y[k] - bottom) * inv_width, 0.0), top_bin));
+            bin[k] = f.bin(y[k]);
         }
         for (std::size_t k = 0; k < m; ++k)
             rows[(k % kRowsPerThread) * stride + std::size_t(bin[k])] += std::int64_t(quanta[k]);

@@ -79,7 +79,7 @@ class FluidCoupling {
     // it): du per unit mass, at start height y.
     void remove_impulse(double y, double du) {
         const double quanta = std::nearbyint(mass_ * du * inv_quantum_);
-        thread_bins_[bin_of(y)] -= std::int64_t(quanta);
+        thread_bins_[std::size_t(column_->flow().bin(y))] -= std::int64_t(quanta);
     }
     // The bed's streamwise exchange in this step's events (after the contacts).
     void on_events(const std::vector<Event>& events, bool counting);
@@ -108,7 +108,6 @@ class FluidCoupling {
     void restored() { column_->restored(); }
 
   private:
-    std::size_t bin_of(double y) const;
     void sample(FluidBlock& b) const;
     void start_block(FluidBlock& b) const;
 

@@ -46,12 +46,14 @@ TEST(FluidColumn, ClearWaterIsTheLogLaw) {
         worst = std::max(worst, std::abs(col - law) / law);
     }
     EXPECT_LE(worst, 1e-12);
-    // Below the no-slip level both are zero; in the lowest bin they are the same bits.
+    // Below the no-slip level both are zero; in every bin, and above the column, they are
+    // the same bits.
     EXPECT_EQ(column.flow().velocity(column.edge(0) - 0.1 * d), 0.0);
-    for (const double f : {0.1, 0.5, 0.9}) {
-        const double y = column.edge(0) + f * column.bin_width();
-        EXPECT_EQ(column.flow().velocity(y), p.flow.velocity(y));
-    }
+    for (std::size_t k = 0; k <= column.bins(); ++k)
+        for (const double f : {0.0, 0.1, 0.5, 0.9}) {
+            const double y = column.edge(k) + f * column.bin_width();
+            EXPECT_EQ(column.flow().velocity(y), p.flow.velocity(y)) << k << " " << f;
+        }
 }
 
 TEST(FluidColumn, ClosureHoldsInEveryBin) {
