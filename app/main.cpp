@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <string_view>
 
 #include "app/commands.hpp"
 #include "core/child_process.hpp"
@@ -13,7 +14,8 @@
 #include "runfile/writing.hpp"
 
 int main(int argc, char** argv) {
-    bedload::use_short_openmp_wait(argv);
+    // `bedload sweep` runs no simulation itself: each of its runs is a child process.
+    bedload::use_short_openmp_wait(argv, !(argc > 1 && std::string_view(argv[1]) == "sweep"));
     bedload::end_with_parent_if_asked();
     CLI::App app{
         "bedload: bed-load particles as a granular material (Gotoh, Tsujimoto & Nakagawa)"};

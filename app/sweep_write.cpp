@@ -2,6 +2,7 @@
 #include <H5Cpp.h>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -88,7 +89,12 @@ void write_strings(H5::Group& g, const std::string& name, const std::vector<std:
     hsize_t dims[2] = {cols ? v.size() / cols : v.size(), cols};
     H5::DataSpace space(cols ? 2 : 1, dims);
     const H5::StrType t = rw::string_type();
-    g.createDataSet(name, t, space, rw::dataset_plist()).write(c.data(), t);
+    // The conversion buffers at the strings' own size: HDF5's default (1 MiB, zeroed on
+    // every write, twice) costs more than the sweep's other writes together.
+    H5::DSetMemXferPropList xfer;
+    xfer.setBuffer(std::max<std::size_t>(4096, 16 * v.size()), nullptr, nullptr);
+    g.createDataSet(name, t, space, rw::dataset_plist())
+        .write(c.data(), t, H5::DataSpace::ALL, H5::DataSpace::ALL, xfer);
 }
 
 std::string csv_number(double x) {

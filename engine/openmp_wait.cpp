@@ -6,9 +6,9 @@
 
 namespace bedload {
 
-void use_short_openmp_wait(char** argv) {
+void use_short_openmp_wait(char** argv, bool computes) {
     if (std::getenv("OMP_WAIT_POLICY") || std::getenv("GOMP_SPINCOUNT")) return;
-    if (setenv("GOMP_SPINCOUNT", kOpenmpSpinCount, 1) != 0) return;
+    if (setenv("GOMP_SPINCOUNT", kOpenmpSpinCount, 1) != 0 || !computes) return;
     execv("/proc/self/exe", argv);  // returns only if it failed
     unsetenv("GOMP_SPINCOUNT");
 }

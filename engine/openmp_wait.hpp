@@ -19,7 +19,9 @@ inline constexpr const char* kOpenmpSpinCount = "1000";
 // the user has chosen (OMP_WAIT_POLICY or GOMP_SPINCOUNT is set), this sets
 // GOMP_SPINCOUNT and executes the program again, with the same arguments; the new
 // process finds the variable set and returns. If the program cannot be executed again,
-// it goes on with libgomp's default.
-void use_short_openmp_wait(char** argv);
+// it goes on with libgomp's default. A process that only starts others (`computes`
+// false: a sweep, whose runs are child processes) sets the variable for them and is not
+// executed again.
+void use_short_openmp_wait(char** argv, bool computes = true);
 
 }  // namespace bedload

@@ -49,20 +49,9 @@ namespace rs = run_schema;
 // Every attribute of a group, numbers and strings apart.
 void read_attrs(RunFileReader& r, const rs::Group& group, std::map<std::string, double>* nums,
                 std::map<std::string, std::string>* strs) {
-    if (!r.has(group)) return;
-    for (const auto& name : r.attr_names(group)) {
-        try {
-            const double v = r.attr_double(group.path, name);
-            if (nums) (*nums)[name] = v;
-            continue;
-        } catch (...) {  // a string attribute: H5::Exception is no std::exception
-        }
-        try {
-            const std::string v = r.attr_string(group.path, name);
-            if (strs) (*strs)[name] = v;
-        } catch (...) {
-        }
-    }
+    RunFileReader::Attributes a = r.attributes(group);
+    if (nums) *nums = std::move(a.numbers);
+    if (strs) *strs = std::move(a.texts);
 }
 
 std::vector<double> optional_doubles(RunFileReader& r, const rs::Dataset& p) {

@@ -271,6 +271,41 @@ std::vector<std::string> RunFileReader::attr_names(const std::string& obj) {
     }
 }
 
+RunFileReader::Attributes RunFileReader::attributes(const std::string& obj) {
+    Attributes out;
+    if (obj != "/" && !has(obj)) return out;
+    const hid_t o = H5Oopen(file_.getId(), obj.c_str(), H5P_DEFAULT);
+    if (o < 0) return out;
+    H5O_info_t info{};
+    const hsize_t count =
+        H5Oget_info2(o, &info, H5O_INFO_NUM_ATTRS) < 0 ? 0 : hsize_t(info.num_attrs);
+    for (hsize_t k = 0; k < count; ++k) {
+        const hid_t a =
+            H5Aopen_by_idx(o, ".", H5_INDEX_NAME, H5_ITER_INC, k, H5P_DEFAULT, H5P_DEFAULT);
+        if (a < 0) continue;
+        const ssize_t length = H5Aget_name(a, 0, nullptr);
+        std::string name(std::size_t(std::max<ssize_t>(length, 0)), '\0');
+        if (length > 0) H5Aget_name(a, std::size_t(length) + 1, name.data());
+        const hid_t type = H5Aget_type(a), space = H5Aget_space(a);
+        const H5T_class_t c = H5Tget_class(type);
+        const bool one = H5Sget_simple_extent_type(space) != H5S_NULL &&
+                         H5Sget_simple_extent_npoints(space) == 1;
+        if (one && is_number(c)) {
+            double v = 0;
+            if (H5Aread(a, H5T_NATIVE_DOUBLE, &v) >= 0) out.numbers[name] = v;
+        } else if (one && c == H5T_STRING) {
+            try {
+                out.texts[name] =
+                    one_text(type, space, [&](hid_t t, void* into) { return H5Aread(a, t, into); });
+            } catch (const std::runtime_error&) {  // unreadable: left out
+            }
+        }
+        H5Sclose(space), H5Tclose(type), H5Aclose(a);
+    }
+    H5Oclose(o);
+    return out;
+}
+
 std::vector<std::string> RunFileReader::dataset_paths() {
     std::vector<std::string> out;
     try {

@@ -10,6 +10,7 @@
 #include <H5Cpp.h>
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -66,6 +67,14 @@ class RunFileReader {
     std::string attr_string(const std::string& object_path, const std::string& name);
     bool has_attr(const std::string& object_path, const std::string& name);
     std::vector<std::string> attr_names(const std::string& object_path);  // group or dataset
+    // Every attribute of a group or dataset that holds one number or one text, in one pass
+    // over the object (numbers as doubles); the others are left out. Nothing when the
+    // object is missing.
+    struct Attributes {
+        std::map<std::string, double> numbers;
+        std::map<std::string, std::string> texts;
+    };
+    Attributes attributes(const std::string& object_path);
     // Every dataset's path, depth first in the file's link order.
     std::vector<std::string> dataset_paths();
 
@@ -81,6 +90,7 @@ class RunFileReader {
     std::int64_t integer(const Attribute& a) { return attr_int(a.object, a.name); }
     std::string text(const Attribute& a) { return attr_string(a.object, a.name); }
     std::vector<std::string> attr_names(const Group& g) { return attr_names(std::string(g.path)); }
+    Attributes attributes(const Group& g) { return attributes(std::string(g.path)); }
 
     // The stored particles' ids: unique, each in [0, N).
     std::vector<int> particle_ids();

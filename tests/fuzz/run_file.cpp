@@ -63,6 +63,7 @@ void refusable(F&& read) {
 void read_attributes(RunFileReader& r, const std::string& object) {
     std::vector<std::string> names;
     refusable([&] { names = r.attr_names(object); });
+    refusable([&] { r.attributes(object); });
     for (const auto& name : names) {
         refusable([&] { r.has_attr(object, name); });
         refusable([&] { r.attr_double(object, name); });
