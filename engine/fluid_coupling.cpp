@@ -97,8 +97,12 @@ void FluidCoupling::add_impulses(const ParticleArrays& s, std::size_t first, std
             quanta[k] = moving * std::nearbyint(mass * (u_end[k] - u[k]) * inv_quantum);
             bin[k] = f.bin(y[k]);
         }
-        for (std::size_t k = 0; k < m; ++k)
-            rows[(k % kRowsPerThread) * stride + std::size_t(bin[k])] += std::int64_t(quanta[k]);
+        static_assert(kRowsPerThread == 4);
+        std::int64_t* const row[4] = {rows, rows + stride, rows + 2 * stride, rows + 3 * stride};
+        std::size_t k = 0;
+        for (; k + 4 <= m; k += 4)
+            for (std::size_t r = 0; r < 4; ++r) row[r][bin[k + r]] += std::int64_t(quanta[k + r]);
+        for (; k < m; ++k) row[k % 4][bin[k]] += std::int64_t(quanta[k]);
     }
 }
 

@@ -3,6 +3,8 @@
 // without an effect contains none of its arithmetic.
 #pragma once
 #include <cmath>
+#include <type_traits>
+#include <variant>
 
 #include "core/physics.hpp"
 
@@ -18,12 +20,24 @@ struct LinearForm {
 template <bool Drag, bool Gravity, bool Lift, bool Turbulence, bool Coupled = false>
 struct Acceleration {
     const Physics& p;
+    // With fluid_coupling, the column's view by value: its tables' addresses are then the
+    // vector kernel's invariant bases (a gather from a base and 32-bit indices), not
+    // pointers it loads from Physics on every pass.
+    [[no_unique_address]] std::conditional_t<Coupled, ColumnFlow, std::monostate> column =
+        column_of(p);
+
+    static auto column_of(const Physics& physics) {
+        if constexpr (Coupled)
+            return physics.column;
+        else
+            return std::monostate{};
+    }
 
     // The mean flow U(y): the clear-water log law, or with fluid_coupling the column the
     // grains slow down (core/fluid_column.hpp), looked up at the same cost.
     [[gnu::always_inline]] inline double mean_flow(double y) const {
         if constexpr (Coupled)
-            return p.column.velocity(y);
+            return column.velocity(y);
         else
             return p.flow.velocity(y);
     }
