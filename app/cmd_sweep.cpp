@@ -126,12 +126,15 @@ void sweep(const SweepOptions& o) {
     const int threads = std::max(1, share / std::max(1, o.jobs));
     const std::string binary = report::running_binary();
     stop_on_signals();
+    // Each run's file is read as it ends, while the next runs (the summary's reading).
+    RunReads reads;
     std::vector<ChildResult> results =
         distributed ? run_distributed(world, binary, runs, pending, o.jobs, threads)
-                    : run_local(binary, runs, pending, o.jobs, threads);
+                    : run_local(binary, runs, pending, o.jobs, threads,
+                                [&](std::size_t task) { reads.read(runs[task].output); });
     if (distributed) mpi_stop();
     if (world.rank != 0) return;
-    write_summary(plan, dir.string());
+    write_summary(plan, dir.string(), &reads);
     write_timing(dir / "timing.json", plan, results, monotonic_seconds() - t0, world.size, o.jobs,
                  threads);
     std::vector<std::string> failed;

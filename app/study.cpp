@@ -331,7 +331,7 @@ void run_ensembles(const StudyConfig& cfg, const StudyBase& base, std::size_t n,
     std::stable_sort(pending.begin(), pending.end(),
                      [&](std::size_t a, std::size_t b) { return jobs[a].cost > jobs[b].cost; });
     const auto results = run_local(report::running_binary(), runs, pending,
-                                   std::max(1, cfg.threads), 1, [&] { bar.tick(); });
+                                   std::max(1, cfg.threads), 1, [&](std::size_t) { bar.tick(); });
     for (std::size_t j = 0; j < runs.size(); ++j) {
         Point& p = *jobs[j].point;
         const bool ran = std::find(pending.begin(), pending.end(), j) != pending.end();

@@ -89,21 +89,25 @@ long ChildSlots::reap(bool wait, ChildResult& result) {
 
 std::vector<ChildResult> run_local(const std::string& binary, const std::vector<ChildRun>& runs,
                                    const std::vector<std::size_t>& pending, int jobs, int threads,
-                                   const std::function<void()>& on_done) {
+                                   const std::function<void(std::size_t)>& on_done) {
     std::vector<ChildResult> results(runs.size());
     ChildSlots slots(binary, jobs, threads);
     std::size_t next = 0;
+    long done = -1;  // the task last reaped, handed to on_done once its successor runs
     while (next < pending.size() || !slots.idle()) {
         while (next < pending.size() && slots.free()) {
             slots.start(pending[next], runs[pending[next]]);
             ++next;
         }
+        if (done >= 0 && on_done) on_done(std::size_t(done));
+        done = -1;
         ChildResult r;
         const long task = slots.reap(true, r);
         if (task < 0) continue;
         results[std::size_t(task)] = r;
-        if (on_done) on_done();
+        done = task;
     }
+    if (done >= 0 && on_done) on_done(std::size_t(done));
     return results;
 }
 

@@ -51,10 +51,11 @@ class ChildSlots {
 };
 
 // Runs the tasks `pending` of `runs`, `jobs` at a time with `threads` threads each, in the
-// order given; `on_done` (when set) is called as each ends.
+// order given; `on_done` (when set) is called with each task as it ends, after the next
+// ones have started.
 std::vector<ChildResult> run_local(const std::string& binary, const std::vector<ChildRun>& runs,
                                    const std::vector<std::size_t>& pending, int jobs, int threads,
-                                   const std::function<void()>& on_done = {});
+                                   const std::function<void(std::size_t)>& on_done = {});
 
 // SIGINT and SIGTERM stop the sweep: the children get SIGTERM (each keeps its .part).
 void stop_on_signals();

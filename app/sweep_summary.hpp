@@ -3,6 +3,8 @@
 // each finding's test statistic); per point, their mean over replicas, its standard error
 // and a 95 % Student-t interval. Written to DIR/sweep.h5 and DIR/sweep.csv (docs/sweep.md).
 #pragma once
+#include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -37,8 +39,23 @@ struct Moments {
 };
 Moments ensemble(const std::vector<double>& x);
 
-// Reads every run of the plan under `dir`/runs and writes `dir`/sweep.h5 and sweep.csv,
-// each through a temporary file renamed into place.
-void write_summary(const SweepPlan& plan, const std::string& dir);
+// Run files read as their runs end, while the next ones run, so that the summary does not
+// read them all after the last: what it needs of each (report::RunParts::statistics), by
+// path, within a memory budget; a file not read here (over the budget, unreadable, or from
+// another rank) is read by the summary itself.
+class RunReads {
+  public:
+    void read(const std::string& path);
+    std::optional<report::RunData> take(const std::string& path);
+
+  private:
+    static constexpr std::size_t kBudgetBytes = std::size_t(256) << 20;
+    std::map<std::string, report::RunData> runs_;
+    std::size_t bytes_ = 0;
+};
+
+// Reads every run of the plan under `dir`/runs (those in `reads` from there) and writes
+// `dir`/sweep.h5 and sweep.csv, each through a temporary file renamed into place.
+void write_summary(const SweepPlan& plan, const std::string& dir, RunReads* reads = nullptr);
 
 }  // namespace bedload::app

@@ -29,7 +29,24 @@ struct Table {
     std::vector<int> complete;
 };
 
-Table collect(const SweepPlan& plan, const fs::path& runs) {
+// The bytes a run's statistics hold (its profiles, their blocks' rows among them).
+std::size_t bytes_of(const report::RunData& d) {
+    std::size_t values = d.stats.y.size() * 5 + d.momentum_flux.size();
+    for (const auto* rows : {&d.stats.block_pdf, &d.stats.block_u})
+        for (const auto& row : *rows) values += row.size();
+    return values * sizeof(double) + 4096;  // and the maps of attributes, about
+}
+
+report::RunData load_statistics(const std::string& path, const std::string& role, RunReads* reads) {
+    if (reads)
+        if (std::optional<report::RunData> d = reads->take(path)) {
+            d->role = role;
+            return std::move(*d);
+        }
+    return report::load_run(path, role, report::FileDigest::skip, report::RunParts::statistics);
+}
+
+Table collect(const SweepPlan& plan, const fs::path& runs, RunReads* reads) {
     Table t;
     const std::size_t P = plan.points.size(), R = std::size_t(plan.file.replicas);
     std::map<std::string, std::size_t> index;
@@ -42,14 +59,12 @@ Table collect(const SweepPlan& plan, const fs::path& runs) {
         // Each run's scene is the plan's: a run file kept is one whose stored scene matches
         // it (prepare), and a run just run ran it.
         if (plan.file.single && fs::exists(sp))
-            single = report::load_run(sp.string(), "single", report::FileDigest::skip,
-                                      report::RunParts::statistics);
+            single = load_statistics(sp.string(), "single", reads);
         int complete = 0;
         for (std::size_t r = 0; r < R; ++r) {
             const fs::path rp = runs / fmt::format("{}_r{:02d}.h5", point_name(p), r);
             if (!fs::exists(rp)) continue;
-            const report::RunData g = report::load_run(
-                rp.string(), "group", report::FileDigest::skip, report::RunParts::statistics);
+            const report::RunData g = load_statistics(rp.string(), "group", reads);
             if (!g.usable()) continue;
             ++complete;
             const RunStatistics st =
@@ -175,8 +190,27 @@ void write_csv(const SweepPlan& plan, const Table& t, const std::string& path) {
 
 }  // namespace
 
-void write_summary(const SweepPlan& plan, const std::string& dir) {
-    const Table t = collect(plan, fs::path(dir) / "runs");
+void RunReads::read(const std::string& path) {
+    if (bytes_ >= kBudgetBytes || !fs::exists(path)) return;
+    try {
+        report::RunData d =
+            report::load_run(path, "group", report::FileDigest::skip, report::RunParts::statistics);
+        bytes_ += bytes_of(d);
+        runs_[path] = std::move(d);
+    } catch (const std::exception&) {  // the summary reads it again, and says why
+    }
+}
+
+std::optional<report::RunData> RunReads::take(const std::string& path) {
+    const auto it = runs_.find(path);
+    if (it == runs_.end()) return std::nullopt;
+    std::optional<report::RunData> d = std::move(it->second);
+    runs_.erase(it);
+    return d;
+}
+
+void write_summary(const SweepPlan& plan, const std::string& dir, RunReads* reads) {
+    const Table t = collect(plan, fs::path(dir) / "runs", reads);
     const fs::path h5 = fs::path(dir) / "sweep.h5", csv = fs::path(dir) / "sweep.csv";
     H5::Exception::dontPrint();
     try {

@@ -139,6 +139,12 @@ void RunFileReader::damaged(const std::string& object, const std::string& what) 
 }
 
 H5::DataSet RunFileReader::open_dataset(const std::string& p) {
+    // One lookup where the dataset is there (most reads); the checks below say why not.
+    if (const hid_t id = H5Dopen2(file_.getId(), p.c_str(), H5P_DEFAULT); id >= 0) {
+        H5::DataSet ds(id);  // takes its own reference to the id
+        H5Dclose(id);
+        return ds;
+    }
     if (!has(p)) damaged(p, "is missing");
     try {
         if (file_.childObjType(p) != H5O_TYPE_DATASET) damaged(p, "is not a dataset");
