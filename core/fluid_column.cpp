@@ -65,9 +65,8 @@ double FluidColumn::fluid_shear_at_bed() const {
 std::vector<double> FluidColumn::edge_velocities() const {
     // Each lower edge by its own bin's law, the top by the top bin's.
     std::vector<double> out;
-    for (std::size_t k = 0; k < bins(); ++k)
-        out.push_back(offset_[k] + slope_[k] * flow_.log_height(edge(k)));
-    out.push_back(offset_[bins() - 1] + slope_[bins() - 1] * flow_.log_height(edge(bins())));
+    for (std::size_t k = 0; k < bins(); ++k) out.push_back(flow_.velocity_in(int(k), edge(k)));
+    out.push_back(flow_.velocity_in(int(bins()) - 1, edge(bins())));
     return out;
 }
 

@@ -45,11 +45,12 @@ struct ColumnFlow {
         const double arg = 30.0 * (y - origin) / roughness;
         return std::log(std::max(arg, 1.0));
     }
-    // U(y). Below the no-slip level Lambda = 0 and the lowest bin's offset is 0: U = 0.
-    [[gnu::always_inline]] double velocity(double y) const {
-        const int k = bin(y);
+    // U at height y by bin k's law.
+    [[gnu::always_inline]] double velocity_in(int k, double y) const {
         return offset[k] + slope[k] * log_height(y);
     }
+    // U(y). Below the no-slip level Lambda = 0 and the lowest bin's offset is 0: U = 0.
+    [[gnu::always_inline]] double velocity(double y) const { return velocity_in(bin(y), y); }
 };
 
 class FluidColumn {

@@ -97,12 +97,13 @@ void FluidCoupling::add_impulses(const ParticleArrays& s, std::size_t first, std
             quanta[k] = moving * std::nearbyint(mass * (u_end[k] - u[k]) * inv_quantum);
             bin[k] = f.bin(y[k]);
         }
-        static_assert(kRowsPerThread == 4);
-        std::int64_t* const row[4] = {rows, rows + stride, rows + 2 * stride, rows + 3 * stride};
+        constexpr std::size_t R = kRowsPerThread;
+        std::int64_t* row[R];
+        for (std::size_t r = 0; r < R; ++r) row[r] = rows + r * stride;
         std::size_t k = 0;
-        for (; k + 4 <= m; k += 4)
-            for (std::size_t r = 0; r < 4; ++r) row[r][bin[k + r]] += std::int64_t(quanta[k + r]);
-        for (; k < m; ++k) row[k % 4][bin[k]] += std::int64_t(quanta[k]);
+        for (; k + R <= m; k += R)
+            for (std::size_t r = 0; r < R; ++r) row[r][bin[k + r]] += std::int64_t(quanta[k + r]);
+        for (; k < m; ++k) row[k % R][bin[k]] += std::int64_t(quanta[k]);
     }
 }
 
